@@ -1,0 +1,150 @@
+#include "cvode_driver.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cvode/cvode_ls.h>
+
+static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
+{
+    const CvodeDriver *d = user_data;
+    double *yd = N_VGetArrayPointer(ydot);
+    dea_rhs(d->model, &d->traj, t, N_VGetArrayPointer(y), yd);
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        if (!isfinite(yd[i])) return 1; /* recoverable: retry smaller */
+    return 0;
+}
+
+static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data,
+                    N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)fy, (void)t1, (void)t2, (void)t3;
+    const CvodeDriver *d = user_data;
+    double jac[DEA_NSTATES][DEA_NSTATES];
+    dea_jacobian(d->model, &d->traj, t, N_VGetArrayPointer(y), jac);
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        for (int j = 0; j < DEA_NSTATES; ++j) SM_ELEMENT_D(J, i, j) = jac[i][j];
+    return 0;
+}
+
+/* CVODE's messages go to the driver, never to stderr: the FMI layer decides
+ * what reaches the user. */
+static void error_handler(int code, const char *module, const char *function, char *text,
+                          void *user_data)
+{
+    CvodeDriver *d = user_data;
+    snprintf(d->message, sizeof d->message, "%s %s (code %d): %s", module, function, code, text);
+}
+
+static int fail(char *msg, size_t msg_len, const char *what, int flag)
+{
+    snprintf(msg, msg_len, "CVODE set-up failed in %s (flag %d)", what, flag);
+    return -1;
+}
+
+int cvd_create(CvodeDriver *d, const DeaModel *model, char *msg, size_t msg_len)
+{
+    memset(d, 0, sizeof *d);
+    d->model = model;
+    if (SUNContext_Create(NULL, &d->ctx) != 0) return fail(msg, msg_len, "SUNContext_Create", -1);
+    d->y = N_VNew_Serial(DEA_NSTATES, d->ctx);
+    d->abstol = N_VNew_Serial(DEA_NSTATES, d->ctx);
+    d->A = SUNDenseMatrix(DEA_NSTATES, DEA_NSTATES, d->ctx);
+    d->cvode = CVodeCreate(CV_BDF, d->ctx);
+    if (!d->y || !d->abstol || !d->A || !d->cvode) return fail(msg, msg_len, "allocation", -1);
+    d->LS = SUNLinSol_Dense(d->y, d->A, d->ctx);
+    if (!d->LS) return fail(msg, msg_len, "SUNLinSol_Dense", -1);
+    int flag = CVodeSetErrHandlerFn(d->cvode, error_handler, d);
+    if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetErrHandlerFn", flag);
+    return 0;
+}
+
+void cvd_free(CvodeDriver *d)
+{
+    if (d->cvode) CVodeFree(&d->cvode);
+    if (d->LS) SUNLinSolFree(d->LS);
+    if (d->A) SUNMatDestroy(d->A);
+    if (d->abstol) N_VDestroy(d->abstol);
+    if (d->y) N_VDestroy(d->y);
+    if (d->ctx) SUNContext_Free(&d->ctx);
+    memset(d, 0, sizeof *d);
+}
+
+int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
+                const double scale[DEA_NSTATES], double rtol, const SolverLimits *lim, char *msg,
+                size_t msg_len)
+{
+    double *yv = N_VGetArrayPointer(d->y), *av = N_VGetArrayPointer(d->abstol);
+    for (int i = 0; i < DEA_NSTATES; ++i) {
+        yv[i] = y[i];
+        av[i] = rtol * scale[i];
+    }
+    int flag;
+    if (!d->initialised) {
+        if ((flag = CVodeInit(d->cvode, rhs, t, d->y)) != CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeInit", flag);
+        if ((flag = CVodeSetUserData(d->cvode, d)) != CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeSetUserData", flag);
+        if ((flag = CVodeSetLinearSolver(d->cvode, d->LS, d->A)) != CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeSetLinearSolver", flag);
+        if ((flag = CVodeSetJacFn(d->cvode, jacobian)) != CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeSetJacFn", flag);
+        d->initialised = 1;
+    } else {
+        /* CVodeReInit zeroes CVODE's counters: keep the totals */
+        const SolverStats s = cvd_stats(d);
+        d->base = (SolverStats){s.steps, s.rhs_evals, s.jac_evals, 0};
+        if ((flag = CVodeReInit(d->cvode, t, d->y)) != CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeReInit", flag);
+        d->restarts++;
+    }
+    if ((flag = CVodeSVtolerances(d->cvode, rtol, d->abstol)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSVtolerances", flag);
+    if ((flag = CVodeSetMaxNumSteps(d->cvode, lim->max_steps)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSetMaxNumSteps", flag);
+    if ((flag = CVodeSetMaxOrd(d->cvode, lim->max_order)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSetMaxOrd", flag);
+    if ((flag = CVodeSetMaxStep(d->cvode, lim->h_max)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSetMaxStep", flag);
+    if ((flag = CVodeSetMaxErrTestFails(d->cvode, lim->max_err_test_fails)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSetMaxErrTestFails", flag);
+    if ((flag = CVodeSetMaxConvFails(d->cvode, lim->max_conv_fails)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSetMaxConvFails", flag);
+    if ((flag = CVodeSetMaxHnilWarns(d->cvode, -1)) != CV_SUCCESS)
+        return fail(msg, msg_len, "CVodeSetMaxHnilWarns", flag);
+    return 0;
+}
+
+int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[DEA_NSTATES],
+                char *msg, size_t msg_len)
+{
+    d->traj = *tr;
+    d->message[0] = '\0';
+    int flag = CVodeSetStopTime(d->cvode, t_end);
+    if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetStopTime", flag);
+    sunrealtype t_ret = tr->t0;
+    flag = CVode(d->cvode, t_end, d->y, &t_ret, CV_NORMAL);
+    if (flag < 0) {
+        snprintf(msg, msg_len, "the solver failed at t = %.17g s (flag %d): %s", (double)t_ret, flag,
+                 d->message[0] ? d->message : "no message");
+        return -1;
+    }
+    const double *yv = N_VGetArrayPointer(d->y);
+    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = yv[i];
+    return 0;
+}
+
+SolverStats cvd_stats(const CvodeDriver *d)
+{
+    SolverStats s = {0, 0, 0, d->restarts};
+    if (d->initialised) {
+        CVodeGetNumSteps(d->cvode, &s.steps);
+        CVodeGetNumRhsEvals(d->cvode, &s.rhs_evals);
+        CVodeGetNumJacEvals(d->cvode, &s.jac_evals);
+    }
+    s.steps += d->base.steps;
+    s.rhs_evals += d->base.rhs_evals;
+    s.jac_evals += d->base.jac_evals;
+    return s;
+}

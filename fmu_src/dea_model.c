@@ -1,0 +1,250 @@
+#include "dea_model.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "model_variables.h"
+
+double dea_trajectory_position(const DeaTrajectory *tr, double t)
+{
+    const double tau = t - tr->t0;
+    return tr->x0 + tau * (tr->v0 + 0.5 * tr->a0 * tau);
+}
+
+double dea_trajectory_velocity(const DeaTrajectory *tr, double t)
+{
+    return tr->v0 + tr->a0 * (t - tr->t0);
+}
+
+void dea_trajectory_range(const DeaTrajectory *tr, double h, double *x_min, double *x_max)
+{
+    const double x_end = dea_trajectory_position(tr, tr->t0 + h);
+    double lo = fmin(tr->x0, x_end), hi = fmax(tr->x0, x_end);
+    if (tr->a0 != 0.0) { /* the parabola's vertex, where v vanishes inside the step */
+        const double tau = -tr->v0 / tr->a0;
+        if (tau > 0.0 && tau < h) {
+            const double x_v = dea_trajectory_position(tr, tr->t0 + tau);
+            lo = fmin(lo, x_v);
+            hi = fmax(hi, x_v);
+        }
+    }
+    *x_min = lo;
+    *x_max = hi;
+}
+
+int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len)
+{
+    const char *allowed = NULL;
+    switch (range) {
+    case RANGE_ANY:
+        if (!isfinite(value)) allowed = "a finite number";
+        break;
+    case RANGE_POSITIVE:
+        if (!(isfinite(value) && value > 0.0)) allowed = "(0, inf)";
+        break;
+    case RANGE_NONNEGATIVE:
+        if (!(isfinite(value) && value >= 0.0)) allowed = "[0, inf)";
+        break;
+    case RANGE_AT_LEAST_ONE:
+        if (!(isfinite(value) && value >= 1.0)) allowed = "[1, inf)";
+        break;
+    case RANGE_FRACTION:
+        if (!(value >= 0.0 && value <= 1.0)) allowed = "[0, 1]";
+        break;
+    case RANGE_BOOLEAN:
+        if (!(value == 0.0 || value == 1.0)) allowed = "false or true";
+        break;
+    case RANGE_COUNT:
+        if (!(value >= 1.0 && value <= 2147483647.0)) allowed = "integers >= 1";
+        break;
+    case RANGE_BDF_ORDER:
+        if (!(value >= 1.0 && value <= 5.0)) allowed = "integers 1 to 5";
+        break;
+    }
+    if (allowed == NULL) return 0;
+    snprintf(msg, msg_len, "%s = %.17g is out of range: allowed range is %s", name, value, allowed);
+    return -1;
+}
+
+/* Value of a parameter in the struct, as a double, from its table entry. */
+static double param_value(const DeaParams *p, const VarInfo *v)
+{
+    const char *base = (const char *)p + v->offset;
+    return v->type == VT_REAL ? *(const double *)base : (double)*(const int *)base;
+}
+
+int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
+{
+    for (size_t i = 0; i < DEA_NVARS; ++i) {
+        const VarInfo *v = &DEA_VAR_TABLE[i];
+        if (v->causality != VC_PARAMETER) continue;
+        if (dea_range_check(v->range, v->name, param_value(p, v), msg, msg_len)) return -1;
+    }
+    const double c_sum = p->prony.c1 + p->prony.c2;
+    if (c_sum > 1.0) {
+        snprintf(msg, msg_len,
+                 "prony.c1 + prony.c2 = %.17g (c1 = %.17g, c2 = %.17g) is out of range: allowed range "
+                 "is [0, 1], so that c0 = 1 - c1 - c2 >= 0 (eq. 14)",
+                 c_sum, p->prony.c1, p->prony.c2);
+        return -1;
+    }
+    /* eq. (13) is a stable (increasing) elastic response when every term is */
+    const double ma1 = p->ogden.mu1 * p->ogden.alpha1, ma2 = p->ogden.mu2 * p->ogden.alpha2;
+    if (ma1 < 0.0 || ma2 < 0.0 || !(ma1 + ma2 > 0.0)) {
+        snprintf(msg, msg_len,
+                 "ogden.mu1 * ogden.alpha1 = %.17g and ogden.mu2 * ogden.alpha2 = %.17g are out of "
+                 "range: each must be >= 0 and their sum > 0 for a stable elastic response (eq. 13)",
+                 ma1, ma2);
+        return -1;
+    }
+
+    m->geom = (FilmGeometry){p->film.x_ref, p->film.y_ref, p->film.z_ref, p->film.lambda_p,
+                             VACUUM_PERMITTIVITY * p->film.eps_r};
+    m->circ = (FilmCircuit){p->elec.R_E, p->elec.R_L};
+    m->ogden = (OgdenParams){{p->ogden.mu1, p->ogden.mu2}, {p->ogden.alpha1, p->ogden.alpha2}};
+    m->prony = (PronyParams){{p->prony.c1, p->prony.c2}, {p->prony.nu1, p->prony.nu2}};
+    m->frame = (FrameParams){p->frame.r_c, p->frame.r_r, p->frame.r_s0,
+                             {p->frame.K1, p->frame.K2, p->frame.K3}};
+    m->frame_enabled = p->frame.enabled != 0;
+    m->relaxed_at_start = p->film.relaxed_at_start != 0;
+    m->moving_mass = p->frame.m_s + p->film.m_eq;
+    m->g = p->g;
+    m->E_breakdown = p->film.E_breakdown;
+
+    if (m->frame_enabled && !frame_reaches(&m->frame, p->frame.r_s0)) {
+        double lo, hi;
+        frame_reach(&m->frame, &lo, &hi);
+        snprintf(msg, msg_len,
+                 "frame.r_s0 = %.17g m is out of range: links frame.r_c = %.17g m and frame.r_r = "
+                 "%.17g m reach (%.17g, %.17g) m",
+                 p->frame.r_s0, p->frame.r_c, p->frame.r_r, lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len)
+{
+    if (!(isfinite(x) && x > 0.0)) {
+        snprintf(msg, msg_len, "%s = %.17g m is out of range: allowed range is (0, inf)", what, x);
+        return -1;
+    }
+    if (m->frame_enabled && !frame_reaches(&m->frame, x)) {
+        double lo, hi;
+        frame_reach(&m->frame, &lo, &hi);
+        snprintf(msg, msg_len,
+                 "%s = %.17g m is out of range: the frame (r_c = %.17g m, r_r = %.17g m) reaches "
+                 "(%.17g, %.17g) m",
+                 what, x, m->frame.r_c, m->frame.r_r, lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+static double elastic_stress(const DeaModel *m, double x)
+{
+    return ogden_stress(&m->ogden, film_stretch(&m->geom, x), m->geom.lambda_p);
+}
+
+void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES])
+{
+    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
+    y[ST_Q] = film_steady_charge(&m->circ, film_capacitance(&m->geom, in->x), in->V_B);
+    if (m->relaxed_at_start) qlv_relaxed_history(&m->prony, elastic_stress(m, in->x), &y[ST_H1]);
+}
+
+void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
+             double ydot[DEA_NSTATES])
+{
+    const double x = dea_trajectory_position(tr, t);
+    const double v = dea_trajectory_velocity(tr, t);
+    const double C = film_capacitance(&m->geom, x);
+    const double q = y[ST_Q];
+    const double V_DE = q / C;
+    const double i_B = film_source_current(&m->circ, tr->V_B, V_DE);
+
+    ydot[ST_Q] = film_charge_rate(&m->circ, C, q, tr->V_B);
+    qlv_history_rates(&m->prony, elastic_stress(m, x), &y[ST_H1], &ydot[ST_H1]);
+    ydot[ST_EB] = tr->V_B * i_B;
+    ydot[ST_ERE] = m->circ.R_E * i_B * i_B;
+    ydot[ST_ERL] = V_DE * V_DE / m->circ.R_L;
+    ydot[ST_WEM] = -film_maxwell_force(&m->geom, q, x) * v;
+}
+
+void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
+                  double J[DEA_NSTATES][DEA_NSTATES])
+{
+    const double x = dea_trajectory_position(tr, t);
+    const double v = dea_trajectory_velocity(tr, t);
+    const double C = film_capacitance(&m->geom, x);
+    const double q = y[ST_Q];
+    const double V_DE = q / C;
+    const double i_B = film_source_current(&m->circ, tr->V_B, V_DE);
+    const double di_dq = -1.0 / (C * m->circ.R_E);
+
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
+    J[ST_Q][ST_Q] = film_charge_rate_dq(&m->circ, C);
+    J[ST_H1][ST_H1] = -m->prony.nu[0];
+    J[ST_H2][ST_H2] = -m->prony.nu[1];
+    J[ST_EB][ST_Q] = tr->V_B * di_dq;
+    J[ST_ERE][ST_Q] = 2.0 * m->circ.R_E * i_B * di_dq;
+    J[ST_ERL][ST_Q] = 2.0 * V_DE / (C * m->circ.R_L);
+    /* F_em is quadratic in q: dF_em/dq = 2 F_em(q = 1) q */
+    J[ST_WEM][ST_Q] = -2.0 * film_maxwell_force(&m->geom, 1.0, x) * q * v;
+}
+
+void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
+                 DeaOutputs *o)
+{
+    const double lambda = film_stretch(&m->geom, x);
+    o->lambda = lambda;
+    o->z = film_thickness(&m->geom, x);
+    o->C_DE = film_capacitance(&m->geom, x);
+    o->q = y[ST_Q];
+    o->V_DE = o->q / o->C_DE;
+    o->i_B = film_source_current(&m->circ, V_B, o->V_DE);
+    o->E_field = o->V_DE / o->z;
+    o->P_B = V_B * o->i_B;
+    o->W_es = film_electrostatic_energy(o->C_DE, o->q);
+
+    o->sigma_ve = qlv_stress(elastic_stress(m, x), &y[ST_H1]);
+    o->F_ve = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, o->sigma_ve);
+    o->F_em = film_maxwell_force(&m->geom, o->q, x);
+    o->F_f = o->F_ve + o->F_em;
+
+    if (m->frame_enabled) {
+        const FrameKinematics k = frame_kinematics(&m->frame, x);
+        o->F_s = frame_force(&m->frame, x, m->moving_mass, a, m->g);
+        o->U_s = frame_joint_energy(&m->frame, x);
+        o->theta_c = k.theta_c;
+        o->theta_r = k.theta_r;
+    } else {
+        o->F_s = o->U_s = o->theta_c = o->theta_r = 0.0;
+    }
+    o->F_a = o->F_f + o->F_s;
+
+    o->E_B = y[ST_EB];
+    o->E_RE = y[ST_ERE];
+    o->E_RL = y[ST_ERL];
+    o->W_em = y[ST_WEM];
+}
+
+void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA_NSTATES],
+                      double scale[DEA_NSTATES])
+{
+    /* charge: the film's capacitance at the current length times the larger
+     * of the source and film voltages (at least 1 V), so that the tolerance
+     * follows C_DE from 0.1 nF to 1 uF */
+    const double C = film_capacitance(&m->geom, in->x);
+    const double V = fmax(1.0, fmax(fabs(in->V_B), fabs(y[ST_Q]) / C));
+    scale[ST_Q] = C * V;
+    /* history stresses: the elastic stress at the current stretch, or the
+     * moduli, whichever is larger, so that kPa and MPa films are alike */
+    const double s = fmax(fabs(elastic_stress(m, in->x)),
+                          1e-3 * (fabs(m->ogden.mu[0]) + fabs(m->ogden.mu[1])));
+    scale[ST_H1] = fmax(s, fabs(y[ST_H1]));
+    scale[ST_H2] = fmax(s, fabs(y[ST_H2]));
+    /* energies: the electrostatic energy scale C V^2 */
+    for (int i = ST_EB; i <= ST_WEM; ++i) scale[i] = fmax(C * V * V, fabs(y[i]));
+}

@@ -1,0 +1,132 @@
+/* Assembly of the seed's subsystems into one ODE (eq. 4 and eqs. 19-22) and
+ * the algebraic forces around it (eqs. 5, 7, 23, 38).
+ *
+ * The platform position x(t) is imposed from outside, so the frame and the
+ * platform inertia are algebraic: they add to the thrust but carry no state.
+ * The states are the electrode charge, the two Prony history stresses and
+ * four energy integrals that make the energy balance exact to the solver's
+ * tolerance.  Pure functions over plain structs. */
+#ifndef DEA_MODEL_H
+#define DEA_MODEL_H
+
+#include <stddef.h>
+
+#include "film_electrical.h"
+#include "film_qlv.h"
+#include "frame.h"
+
+/* Parameters, named as in the FMU contract (film.x_ref is film.x_ref). */
+typedef struct {
+    struct {
+        double x_ref, y_ref, z_ref, lambda_p, eps_r, m_eq, E_breakdown;
+        int relaxed_at_start;
+    } film;
+    struct {
+        double R_E, R_L;
+    } elec;
+    struct {
+        double mu1, alpha1, mu2, alpha2;
+    } ogden;
+    struct {
+        double c1, nu1, c2, nu2;
+    } prony;
+    struct {
+        int enabled;
+        double r_c, r_r, r_s0, K1, K2, K3, m_s;
+    } frame;
+    double g;
+    struct {
+        int max_steps, max_order, max_err_test_fails, max_conv_fails;
+        double h_max;
+    } solver;
+} DeaParams;
+
+/* Inputs of the contract: the source voltage and the imposed trajectory. */
+typedef struct {
+    double V_B, x, v, a;
+} DeaInputs;
+
+/* Every output of the FMU. */
+typedef struct {
+    double F_a, F_f, F_ve, F_em, F_s;
+    double q, V_DE, i_B, C_DE, lambda, E_field;
+    double z, sigma_ve, P_B, W_es, E_B, E_RE, E_RL, W_em, U_s, theta_c, theta_r;
+} DeaOutputs;
+
+enum {
+    ST_Q,   /* electrode charge (C), eq. (4) */
+    ST_H1,  /* Prony history stress of branch 1 (Pa) */
+    ST_H2,  /* Prony history stress of branch 2 (Pa) */
+    ST_EB,  /* energy delivered by the source, int V_B i_B dt (J) */
+    ST_ERE, /* energy lost in the electrodes, int R_E i_B^2 dt (J) */
+    ST_ERL, /* energy lost by leakage, int V_DE^2 / R_L dt (J) */
+    ST_WEM, /* electrical energy turned into mechanical work, -int F_em v dt (J) */
+    DEA_NSTATES
+};
+
+/* The subsystems' structs built from DeaParams, plus derived constants. */
+typedef struct {
+    FilmGeometry geom;
+    FilmCircuit circ;
+    OgdenParams ogden;
+    PronyParams prony;
+    FrameParams frame;
+    int frame_enabled;
+    int relaxed_at_start;
+    double moving_mass; /* m_s + m_eq, eq. (30) */
+    double g;
+    double E_breakdown;
+} DeaModel;
+
+/* The position imposed within one communication step, from its start t0:
+ * x(t) = x0 + v0 tau + a0 tau^2 / 2 with tau = t - t0; V_B held. */
+typedef struct {
+    double t0, x0, v0, a0, V_B;
+} DeaTrajectory;
+
+double dea_trajectory_position(const DeaTrajectory *tr, double t);
+double dea_trajectory_velocity(const DeaTrajectory *tr, double t);
+/* Smallest and largest position over [t0, t0 + h]. */
+void dea_trajectory_range(const DeaTrajectory *tr, double h, double *x_min, double *x_max);
+
+/* The physical range of one parameter, as declared in the variable table. */
+typedef enum {
+    RANGE_ANY,          /* any finite value */
+    RANGE_POSITIVE,     /* (0, inf) */
+    RANGE_NONNEGATIVE,  /* [0, inf) */
+    RANGE_AT_LEAST_ONE, /* [1, inf) */
+    RANGE_FRACTION,     /* [0, 1] */
+    RANGE_BOOLEAN,      /* false or true */
+    RANGE_COUNT,        /* integer >= 1 */
+    RANGE_BDF_ORDER     /* integer 1 to 5 */
+} DeaRange;
+
+/* 0 if value lies in range, else -1 with "name = value is out of range:
+ * allowed range is ..." in msg. */
+int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len);
+
+/* Checks every parameter against its physical range and builds the model.
+ * Returns 0, or -1 with a message naming the parameter, its value and the
+ * allowed range in msg. */
+int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len);
+/* Checks that a position is inside the model's domain (x > 0, in the
+ * frame's reach); returns 0, or -1 with a message. */
+int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len);
+
+/* Initial state at the inputs (contract: electrical steady state, film
+ * relaxed or freshly stretched, energy integrals zero). */
+void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES]);
+/* Right-hand side of the ODE at time t on the trajectory. */
+void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
+             double ydot[DEA_NSTATES]);
+/* Analytic Jacobian d ydot / d y, row-major J[i][j] = d ydot_i / d y_j. */
+void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
+                  double J[DEA_NSTATES][DEA_NSTATES]);
+/* All outputs at position x, acceleration a and voltage V_B. */
+void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
+                 DeaOutputs *out);
+/* A natural magnitude of each state at the inputs, for absolute tolerances. */
+void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA_NSTATES],
+                      double scale[DEA_NSTATES]);
+
+#endif

@@ -1,0 +1,46 @@
+/* Film electrical subsystem of the seed (eqs. 1-4, 6-7): the electrode-coated
+ * film as a planar capacitor whose capacitance depends on the actuator length,
+ * charged by an ideal source through the electrode resistance R_E, with the
+ * leakage resistance R_L across the film.  Pure functions over plain structs. */
+#ifndef FILM_ELECTRICAL_H
+#define FILM_ELECTRICAL_H
+
+#define VACUUM_PERMITTIVITY 8.8541878128e-12 /* F/m */
+
+typedef struct {
+    double x_ref;    /* unstretched length x' (m) */
+    double y_ref;    /* unstretched width y' (m) */
+    double z_ref;    /* unstretched thickness z' (m) */
+    double lambda_p; /* width prestretch (1) */
+    double eps;      /* absolute permittivity eps0 * eps_r (F/m) */
+} FilmGeometry;
+
+typedef struct {
+    double R_E; /* electrode resistance, in series with the film (Ohm) */
+    double R_L; /* leakage resistance, across the film (Ohm) */
+} FilmCircuit;
+
+/* Stretch along x, eq. (1). */
+double film_stretch(const FilmGeometry *g, double x);
+/* Current thickness z = z' / (lambda lambda_p), eq. (1). */
+double film_thickness(const FilmGeometry *g, double x);
+/* Current cross-section normal to x, z * y_p = z' y' / lambda (eq. 23). */
+double film_cross_section(const FilmGeometry *g, double x);
+/* Capacitance C = eps y_p lambda_p x^2 / (z' x'), eq. (2). */
+double film_capacitance(const FilmGeometry *g, double x);
+/* dC/dx = 2 C / x. */
+double film_capacitance_dx(const FilmGeometry *g, double x);
+/* Charge rate dq/dt = V_B/R_E - q/C (1/R_E + 1/R_L), eq. (4). */
+double film_charge_rate(const FilmCircuit *c, double C, double q, double V_B);
+/* d(dq/dt)/dq, for the Jacobian. */
+double film_charge_rate_dq(const FilmCircuit *c, double C);
+/* Steady-state charge of eq. (4) at fixed x: q = C V_B R_L / (R_E + R_L). */
+double film_steady_charge(const FilmCircuit *c, double C, double V_B);
+/* Source current i_B = (V_B - V_DE) / R_E. */
+double film_source_current(const FilmCircuit *c, double V_B, double V_DE);
+/* Maxwell force F_em = -x' z' q^2 / (eps lambda_p y_p x^3), eq. (7); negative. */
+double film_maxwell_force(const FilmGeometry *g, double q, double x);
+/* Stored electrostatic energy q^2 / (2 C). */
+double film_electrostatic_energy(double C, double q);
+
+#endif

@@ -1,0 +1,1052 @@
+/* FMI 2.0 Co-Simulation layer of ConstantForceDEA.
+ *
+ * Shape (after the Modelica Reference-FMUs): a table of the modes each
+ * function is allowed in, a check at the top of every call, and an explicit
+ * log message for every status other than fmi2OK.  An illegal call returns
+ * fmi2Error and leaves the instance exactly as it was, so that a master can
+ * go on after it.  Everything an instance owns is in its Instance struct:
+ * there is no global mutable state.
+ *
+ * The dynamic state that fmi2GetFMUstate saves and the serialized blob holds
+ * is DynState: plain data, no pointers. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+
+#include "cvode_driver.h"
+#include "dea_model.h"
+#include "model_variables.h"
+
+#ifndef DEA_GUID
+#error "DEA_GUID must be defined by the build (it follows from model_variables.h)"
+#endif
+
+/* ---- modes and the state-mask table ---------------------------------- */
+
+typedef enum {
+    M_INSTANTIATED = 1 << 0,
+    M_INIT = 1 << 1,
+    M_STEP_COMPLETE = 1 << 2,
+    M_STEP_FAILED = 1 << 3,
+    M_TERMINATED = 1 << 4
+} Mode;
+
+#define M_ANY (M_INSTANTIATED | M_INIT | M_STEP_COMPLETE | M_STEP_FAILED | M_TERMINATED)
+#define M_RUNNING (M_STEP_COMPLETE | M_STEP_FAILED)
+/* fmi2DoStep is also accepted after fmi2Discard, so that a master can retry
+ * with a smaller step (the FMU stays at the start of the failed step). */
+#define ALLOWED_DO_STEP M_RUNNING
+#define ALLOWED_SET_INPUT (M_INSTANTIATED | M_INIT | M_RUNNING)
+#define ALLOWED_SET_PARAMETER (M_INSTANTIATED | M_INIT)
+#define ALLOWED_GET M_ANY
+#define ALLOWED_SETUP M_INSTANTIATED
+#define ALLOWED_ENTER_INIT M_INSTANTIATED
+#define ALLOWED_EXIT_INIT M_INIT
+#define ALLOWED_TERMINATE (M_INIT | M_RUNNING)
+#define ALLOWED_STATUS (M_RUNNING | M_TERMINATED)
+
+static const char *mode_name(int mode)
+{
+    switch (mode) {
+    case M_INSTANTIATED: return "instantiated";
+    case M_INIT: return "initialization mode";
+    case M_STEP_COMPLETE: return "step complete";
+    case M_STEP_FAILED: return "step failed";
+    case M_TERMINATED: return "terminated";
+    default: return "unknown";
+    }
+}
+
+/* ---- log categories -------------------------------------------------- */
+
+enum { LOG_EVENTS, LOG_WARNING, LOG_DISCARD, LOG_ERROR, LOG_ALL, N_LOG_CATEGORIES };
+static const char *const LOG_CATEGORY_NAMES[N_LOG_CATEGORIES] = {
+    "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"};
+
+/* ---- the instance ---------------------------------------------------- */
+
+#define DEFAULT_TOLERANCE 1e-6
+#define STATE_MAGIC 0x44454153u /* "DEAS" */
+#define BLOB_MAGIC 0x44454142u  /* "DEAB" */
+#define BLOB_FORMAT 1u
+
+typedef struct {
+    DeaParams params;
+    DeaInputs inputs;
+    DeaOutputs outputs;
+    double y[DEA_NSTATES];
+    double time;
+    double start_time, stop_time, rtol;
+    int stop_time_defined;
+    int mode;
+    /* outputs are evaluated at tau_out on the trajectory of the inputs:
+     * h after a step, 0 once x, v or a has been set */
+    double tau_out;
+    int outputs_dirty;
+    /* the last step's trajectory, to tell a continuation from a jump */
+    DeaTrajectory last_traj;
+    double last_h;
+    int restart_pending;
+    int over_breakdown, tension_lost; /* for one warning per crossing */
+    int terminated;
+    double last_successful_time;
+} DynState;
+
+typedef struct {
+    uint32_t magic;
+    DynState s;
+} SavedState;
+
+typedef struct {
+    DynState s;
+    DeaModel model;
+    int model_valid; /* model was built from s.params */
+    CvodeDriver solver;
+    int solver_ready;
+    char *name;
+    fmi2CallbackLogger logger;
+    fmi2ComponentEnvironment env;
+    int log_enabled[N_LOG_CATEGORIES];
+    char msg[1024];
+} Instance;
+
+static void log_message(Instance *c, fmi2Status status, int category, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static void log_message(Instance *c, fmi2Status status, int category, const char *fmt, ...)
+{
+    if (!c || !c->logger) return;
+    if (!c->log_enabled[category] && !c->log_enabled[LOG_ALL]) return;
+    char text[1536];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    /* the logger treats its message as a format: never hand it a bare '%' */
+    for (char *p = text; *p; ++p)
+        if (*p == '%') *p = ' ';
+    c->logger(c->env, c->name ? c->name : "", status, LOG_CATEGORY_NAMES[category], "%s", text);
+}
+
+#define LOG_ERR(c, ...) log_message((c), fmi2Error, LOG_ERROR, __VA_ARGS__)
+#define LOG_DISCARD(c, ...) log_message((c), fmi2Discard, LOG_DISCARD, __VA_ARGS__)
+#define LOG_WARN(c, ...) log_message((c), fmi2Warning, LOG_WARNING, __VA_ARGS__)
+#define LOG_EVENT(c, ...) log_message((c), fmi2OK, LOG_EVENTS, __VA_ARGS__)
+
+/* Every function starts here: a NULL instance or a call in the wrong mode
+ * is refused with a message. */
+static int allowed(Instance *c, const char *fn, int modes)
+{
+    if (!c) return 0;
+    if (c->s.mode & modes) return 1;
+    LOG_ERR(c, "%s is not allowed in mode '%s'", fn, mode_name(c->s.mode));
+    return 0;
+}
+
+#define CHECK_ALLOWED(fn, modes)                                  \
+    Instance *c = (Instance *)component;                          \
+    if (!allowed(c, fn, modes)) return fmi2Error
+
+#define CHECK_ARRAY(fn, ptr, n)                                               \
+    do {                                                                      \
+        if ((n) > 0 && (ptr) == NULL) {                                       \
+            LOG_ERR(c, "%s: %s is NULL but %zu values were asked for", fn, #ptr, \
+                    (size_t)(n));                                             \
+            return fmi2Error;                                                 \
+        }                                                                     \
+    } while (0)
+
+/* ---- variable lookup ------------------------------------------------- */
+
+static const VarInfo *find_var(fmi2ValueReference vr)
+{
+    size_t lo = 0, hi = DEA_NVARS; /* the table is sorted by value reference */
+    while (lo < hi) {
+        const size_t mid = (lo + hi) / 2;
+        if (DEA_VAR_TABLE[mid].vr == vr) return &DEA_VAR_TABLE[mid];
+        if (DEA_VAR_TABLE[mid].vr < vr) lo = mid + 1;
+        else hi = mid;
+    }
+    return NULL;
+}
+
+static char *var_address(Instance *c, const VarInfo *v)
+{
+    switch (v->causality) {
+    case VC_INPUT: return (char *)&c->s.inputs + v->offset;
+    case VC_OUTPUT: return (char *)&c->s.outputs + v->offset;
+    default: return (char *)&c->s.params + v->offset;
+    }
+}
+
+static const char *type_name(VarType t)
+{
+    return t == VT_REAL ? "Real" : t == VT_INTEGER ? "Integer" : "Boolean";
+}
+
+static const VarInfo *lookup(Instance *c, const char *fn, fmi2ValueReference vr, VarType type)
+{
+    const VarInfo *v = find_var(vr);
+    if (!v) {
+        LOG_ERR(c, "%s: unknown value reference %u", fn, (unsigned)vr);
+        return NULL;
+    }
+    if (v->type != type) {
+        LOG_ERR(c, "%s: value reference %u (%s) is a %s, not a %s", fn, (unsigned)vr, v->name,
+                type_name(v->type), type_name(type));
+        return NULL;
+    }
+    return v;
+}
+
+/* ---- defaults, model and outputs ------------------------------------- */
+
+static void set_defaults(DynState *s)
+{
+    memset(s, 0, sizeof *s);
+    for (size_t i = 0; i < DEA_NVARS; ++i) {
+        const VarInfo *v = &DEA_VAR_TABLE[i];
+        if (v->causality == VC_OUTPUT) continue;
+        char *base = v->causality == VC_INPUT ? (char *)&s->inputs : (char *)&s->params;
+        if (v->type == VT_REAL) *(double *)(base + v->offset) = v->start;
+        else *(int *)(base + v->offset) = (int)v->start;
+    }
+    s->mode = M_INSTANTIATED;
+    s->rtol = DEFAULT_TOLERANCE;
+    s->outputs_dirty = 1;
+    s->restart_pending = 1;
+}
+
+static fmi2Status ensure_model(Instance *c, const char *fn)
+{
+    if (c->model_valid) return fmi2OK;
+    if (dea_model_build(&c->s.params, &c->model, c->msg, sizeof c->msg) != 0) {
+        LOG_ERR(c, "%s: parameter refused: %s", fn, c->msg);
+        return fmi2Error;
+    }
+    c->model_valid = 1;
+    return fmi2OK;
+}
+
+static SolverLimits solver_limits(const DeaParams *p)
+{
+    return (SolverLimits){p->solver.max_steps, p->solver.max_order, p->solver.max_err_test_fails,
+                          p->solver.max_conv_fails, p->solver.h_max};
+}
+
+/* Checks that the inputs are usable at tau = 0 (finite, x in the domain). */
+static int inputs_usable(Instance *c, const DeaInputs *in, char *msg, size_t len)
+{
+    if (!isfinite(in->V_B)) return snprintf(msg, len, "input V_B = %g V is not finite", in->V_B), 0;
+    if (!isfinite(in->v)) return snprintf(msg, len, "input v = %g m/s is not finite", in->v), 0;
+    if (!isfinite(in->a)) return snprintf(msg, len, "input a = %g m/s2 is not finite", in->a), 0;
+    return dea_position_check(&c->model, in->x, "input x", msg, len) == 0;
+}
+
+/* Position at which the outputs are evaluated now. */
+static double output_position(const DynState *s)
+{
+    return s->inputs.x + s->tau_out * (s->inputs.v + 0.5 * s->inputs.a * s->tau_out);
+}
+
+/* Brings the outputs up to date; before initialisation they show the
+ * initial state at the current inputs.  Returns fmi2OK, or fmi2Error (bad
+ * parameters) or fmi2Warning (inputs outside the domain: the outputs keep
+ * their last values rather than turn NaN). */
+static fmi2Status update_outputs(Instance *c, const char *fn)
+{
+    if (!c->s.outputs_dirty) return fmi2OK;
+    if (ensure_model(c, fn) != fmi2OK) return fmi2Error;
+    DeaInputs at = c->s.inputs;
+    at.x = output_position(&c->s);
+    if (!inputs_usable(c, &at, c->msg, sizeof c->msg)) {
+        LOG_WARN(c, "%s: outputs not updated: %s", fn, c->msg);
+        return fmi2Warning;
+    }
+    double y0[DEA_NSTATES];
+    const double *y = c->s.y;
+    if (c->s.mode & (M_INSTANTIATED | M_INIT)) {
+        dea_initial_state(&c->model, &at, y0);
+        y = y0;
+    }
+    dea_outputs(&c->model, at.x, at.a, at.V_B, y, &c->s.outputs);
+    c->s.outputs_dirty = 0;
+    return fmi2OK;
+}
+
+/* One warning per crossing of the breakdown field and of lost tension. */
+static fmi2Status check_warnings(Instance *c)
+{
+    fmi2Status status = fmi2OK;
+    const DeaOutputs *o = &c->s.outputs;
+    const int over = fabs(o->E_field) > c->model.E_breakdown;
+    if (over && !c->s.over_breakdown) {
+        LOG_WARN(c, "t = %.9g s: electric field %.6g V/m exceeds film.E_breakdown = %.6g V/m", c->s.time,
+                 fabs(o->E_field), c->model.E_breakdown);
+        status = fmi2Warning;
+    }
+    c->s.over_breakdown = over;
+    const int lost = o->F_f <= 0.0;
+    if (lost && !c->s.tension_lost) {
+        LOG_WARN(c,
+                 "t = %.9g s: film force F_f = %.6g N <= 0: the membrane has lost tension and would "
+                 "wrinkle; the model no longer holds",
+                 c->s.time, o->F_f);
+        status = fmi2Warning;
+    }
+    c->s.tension_lost = lost;
+    return status;
+}
+
+/* ---- inquiry --------------------------------------------------------- */
+
+FMI2_Export const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+FMI2_Export const char *fmi2GetVersion(void) { return fmi2Version; }
+
+FMI2_Export fmi2Status fmi2SetDebugLogging(fmi2Component component, fmi2Boolean loggingOn,
+                                           size_t nCategories, const fmi2String categories[])
+{
+    CHECK_ALLOWED("fmi2SetDebugLogging", M_ANY);
+    CHECK_ARRAY("fmi2SetDebugLogging", categories, nCategories);
+    if (nCategories == 0) {
+        for (int k = 0; k < N_LOG_CATEGORIES; ++k) c->log_enabled[k] = loggingOn ? 1 : 0;
+        return fmi2OK;
+    }
+    for (size_t i = 0; i < nCategories; ++i) {
+        int found = -1;
+        for (int k = 0; k < N_LOG_CATEGORIES; ++k)
+            if (categories[i] && strcmp(categories[i], LOG_CATEGORY_NAMES[k]) == 0) found = k;
+        if (found < 0) {
+            LOG_ERR(c, "fmi2SetDebugLogging: unknown log category '%s'",
+                    categories[i] ? categories[i] : "(NULL)");
+            return fmi2Error;
+        }
+        c->log_enabled[found] = loggingOn ? 1 : 0;
+    }
+    return fmi2OK;
+}
+
+/* ---- life cycle ------------------------------------------------------ */
+
+FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
+                                          fmi2String fmuGUID, fmi2String fmuResourceLocation,
+                                          const fmi2CallbackFunctions *functions,
+                                          fmi2Boolean visible, fmi2Boolean loggingOn)
+{
+    (void)fmuResourceLocation, (void)visible;
+    fmi2CallbackLogger logger = functions ? functions->logger : NULL;
+    fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
+    const char *name = instanceName ? instanceName : "";
+    if (fmuType != fmi2CoSimulation) {
+        if (logger)
+            logger(env, name, fmi2Error, "logStatusError",
+                   "fmi2Instantiate: ConstantForceDEA supports Co-Simulation only");
+        return NULL;
+    }
+    if (!fmuGUID || strcmp(fmuGUID, DEA_GUID) != 0) {
+        if (logger)
+            logger(env, name, fmi2Error, "logStatusError",
+                   "fmi2Instantiate: GUID '%s' does not match this binary's '%s'",
+                   fmuGUID ? fmuGUID : "(NULL)", DEA_GUID);
+        return NULL;
+    }
+    Instance *c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->name = malloc(strlen(name) + 1);
+    if (!c->name) {
+        free(c);
+        return NULL;
+    }
+    strcpy(c->name, name);
+    c->logger = logger;
+    c->env = env;
+    c->log_enabled[LOG_WARNING] = c->log_enabled[LOG_DISCARD] = c->log_enabled[LOG_ERROR] = 1;
+    if (loggingOn) c->log_enabled[LOG_EVENTS] = 1;
+    set_defaults(&c->s);
+    if (cvd_create(&c->solver, &c->model, c->msg, sizeof c->msg) != 0) {
+        LOG_ERR(c, "fmi2Instantiate: %s", c->msg);
+        cvd_free(&c->solver);
+        free(c->name);
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+FMI2_Export void fmi2FreeInstance(fmi2Component component)
+{
+    Instance *c = (Instance *)component;
+    if (!c) return;
+    cvd_free(&c->solver);
+    free(c->name);
+    free(c);
+}
+
+FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component component, fmi2Boolean toleranceDefined,
+                                           fmi2Real tolerance, fmi2Real startTime,
+                                           fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+{
+    CHECK_ALLOWED("fmi2SetupExperiment", ALLOWED_SETUP);
+    if (toleranceDefined && !(tolerance >= 1e-14 && tolerance <= 0.1)) {
+        LOG_ERR(c, "fmi2SetupExperiment: tolerance = %g is out of range: allowed range is [1e-14, 0.1]",
+                tolerance);
+        return fmi2Error;
+    }
+    if (!isfinite(startTime)) {
+        LOG_ERR(c, "fmi2SetupExperiment: startTime = %g is not finite", startTime);
+        return fmi2Error;
+    }
+    if (stopTimeDefined && !(stopTime >= startTime)) {
+        LOG_ERR(c, "fmi2SetupExperiment: stopTime = %g is out of range: allowed range is [startTime = %g, inf)",
+                stopTime, startTime);
+        return fmi2Error;
+    }
+    c->s.rtol = toleranceDefined ? tolerance : DEFAULT_TOLERANCE;
+    c->s.start_time = c->s.time = startTime;
+    c->s.stop_time_defined = stopTimeDefined ? 1 : 0;
+    c->s.stop_time = stopTime;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2EnterInitializationMode(fmi2Component component)
+{
+    CHECK_ALLOWED("fmi2EnterInitializationMode", ALLOWED_ENTER_INIT);
+    c->s.mode = M_INIT;
+    c->s.outputs_dirty = 1;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component component)
+{
+    CHECK_ALLOWED("fmi2ExitInitializationMode", ALLOWED_EXIT_INIT);
+    if (ensure_model(c, "fmi2ExitInitializationMode") != fmi2OK) return fmi2Error;
+    if (!inputs_usable(c, &c->s.inputs, c->msg, sizeof c->msg)) {
+        LOG_ERR(c, "fmi2ExitInitializationMode: initial %s", c->msg);
+        return fmi2Error;
+    }
+    dea_initial_state(&c->model, &c->s.inputs, c->s.y);
+    c->s.time = c->s.last_successful_time = c->s.start_time;
+    c->s.tau_out = 0.0;
+    c->s.restart_pending = 1;
+    c->s.mode = M_STEP_COMPLETE;
+    c->s.outputs_dirty = 1;
+    if (update_outputs(c, "fmi2ExitInitializationMode") != fmi2OK) return fmi2Error;
+    return check_warnings(c);
+}
+
+FMI2_Export fmi2Status fmi2Terminate(fmi2Component component)
+{
+    CHECK_ALLOWED("fmi2Terminate", ALLOWED_TERMINATE);
+    c->s.mode = M_TERMINATED;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2Reset(fmi2Component component)
+{
+    CHECK_ALLOWED("fmi2Reset", M_ANY);
+    set_defaults(&c->s);
+    c->model_valid = 0;
+    return fmi2OK;
+}
+
+/* ---- getters and setters --------------------------------------------- */
+
+FMI2_Export fmi2Status fmi2GetReal(fmi2Component component, const fmi2ValueReference vr[],
+                                   size_t nvr, fmi2Real value[])
+{
+    CHECK_ALLOWED("fmi2GetReal", ALLOWED_GET);
+    CHECK_ARRAY("fmi2GetReal", vr, nvr);
+    CHECK_ARRAY("fmi2GetReal", value, nvr);
+    fmi2Status status = fmi2OK;
+    for (size_t i = 0; i < nvr; ++i) {
+        const VarInfo *v = lookup(c, "fmi2GetReal", vr[i], VT_REAL);
+        if (!v) return fmi2Error;
+        if (v->causality == VC_OUTPUT) {
+            const fmi2Status s = update_outputs(c, "fmi2GetReal");
+            if (s == fmi2Error) return fmi2Error;
+            if (s > status) status = s;
+        }
+        value[i] = *(const double *)var_address(c, v);
+    }
+    return status;
+}
+
+static fmi2Status get_int_like(Instance *c, const char *fn, VarType type,
+                               const fmi2ValueReference vr[], size_t nvr, int value[])
+{
+    for (size_t i = 0; i < nvr; ++i) {
+        const VarInfo *v = lookup(c, fn, vr[i], type);
+        if (!v) return fmi2Error;
+        value[i] = *(const int *)var_address(c, v);
+    }
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2GetInteger(fmi2Component component, const fmi2ValueReference vr[],
+                                      size_t nvr, fmi2Integer value[])
+{
+    CHECK_ALLOWED("fmi2GetInteger", ALLOWED_GET);
+    CHECK_ARRAY("fmi2GetInteger", vr, nvr);
+    CHECK_ARRAY("fmi2GetInteger", value, nvr);
+    return get_int_like(c, "fmi2GetInteger", VT_INTEGER, vr, nvr, value);
+}
+
+FMI2_Export fmi2Status fmi2GetBoolean(fmi2Component component, const fmi2ValueReference vr[],
+                                      size_t nvr, fmi2Boolean value[])
+{
+    CHECK_ALLOWED("fmi2GetBoolean", ALLOWED_GET);
+    CHECK_ARRAY("fmi2GetBoolean", vr, nvr);
+    CHECK_ARRAY("fmi2GetBoolean", value, nvr);
+    return get_int_like(c, "fmi2GetBoolean", VT_BOOLEAN, vr, nvr, value);
+}
+
+FMI2_Export fmi2Status fmi2GetString(fmi2Component component, const fmi2ValueReference vr[],
+                                     size_t nvr, fmi2String value[])
+{
+    CHECK_ALLOWED("fmi2GetString", ALLOWED_GET);
+    CHECK_ARRAY("fmi2GetString", vr, nvr);
+    CHECK_ARRAY("fmi2GetString", value, nvr);
+    if (nvr > 0) {
+        LOG_ERR(c, "fmi2GetString: unknown value reference %u (this FMU has no String variables)",
+                (unsigned)vr[0]);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+/* Whether a variable may be set now; logs why not. */
+static int settable(Instance *c, const char *fn, const VarInfo *v)
+{
+    if (v->causality == VC_OUTPUT) {
+        LOG_ERR(c, "%s: %s is an output and cannot be set", fn, v->name);
+        return 0;
+    }
+    if (v->causality == VC_PARAMETER && !(c->s.mode & ALLOWED_SET_PARAMETER)) {
+        LOG_ERR(c, "%s: parameter %s has variability fixed: it can be set only before "
+                   "fmi2ExitInitializationMode (mode is '%s')",
+                fn, v->name, mode_name(c->s.mode));
+        return 0;
+    }
+    if (v->causality == VC_INPUT && !(c->s.mode & ALLOWED_SET_INPUT)) {
+        LOG_ERR(c, "%s: input %s cannot be set in mode '%s'", fn, v->name, mode_name(c->s.mode));
+        return 0;
+    }
+    return 1;
+}
+
+/* Stores one value whose checks have passed. */
+static void store(Instance *c, const VarInfo *v, double value)
+{
+    char *addr = var_address(c, v);
+    if (v->type == VT_REAL) *(double *)addr = value;
+    else *(int *)addr = (int)value;
+    if (v->causality == VC_PARAMETER) c->model_valid = 0;
+    c->s.outputs_dirty = 1;
+    /* a new position, velocity or acceleration starts a new trajectory at
+     * the current time; a new voltage does not move the platform */
+    if (v->causality == VC_INPUT && v->vr != VR_V_B) c->s.tau_out = 0.0;
+}
+
+FMI2_Export fmi2Status fmi2SetReal(fmi2Component component, const fmi2ValueReference vr[],
+                                   size_t nvr, const fmi2Real value[])
+{
+    CHECK_ALLOWED("fmi2SetReal", M_ANY);
+    CHECK_ARRAY("fmi2SetReal", vr, nvr);
+    CHECK_ARRAY("fmi2SetReal", value, nvr);
+    /* all or nothing: check every entry before storing any */
+    for (size_t i = 0; i < nvr; ++i) {
+        const VarInfo *v = lookup(c, "fmi2SetReal", vr[i], VT_REAL);
+        if (!v || !settable(c, "fmi2SetReal", v)) return fmi2Error;
+        if (v->causality == VC_PARAMETER &&
+            dea_range_check(v->range, v->name, value[i], c->msg, sizeof c->msg) != 0) {
+            LOG_ERR(c, "fmi2SetReal: parameter refused: %s", c->msg);
+            return fmi2Error;
+        }
+    }
+    fmi2Status status = fmi2OK;
+    for (size_t i = 0; i < nvr; ++i) {
+        const VarInfo *v = find_var(vr[i]);
+        store(c, v, value[i]);
+        if (v->causality == VC_INPUT && !isfinite(value[i])) {
+            LOG_WARN(c, "fmi2SetReal: input %s = %g is not finite: fmi2DoStep will refuse it",
+                     v->name, value[i]);
+            status = fmi2Warning;
+        }
+    }
+    return status;
+}
+
+static fmi2Status set_int_like(Instance *c, const char *fn, VarType type,
+                               const fmi2ValueReference vr[], size_t nvr, const int value[])
+{
+    for (size_t i = 0; i < nvr; ++i) {
+        const VarInfo *v = lookup(c, fn, vr[i], type);
+        if (!v || !settable(c, fn, v)) return fmi2Error;
+        if (dea_range_check(v->range, v->name, (double)value[i], c->msg, sizeof c->msg) != 0) {
+            LOG_ERR(c, "%s: parameter refused: %s", fn, c->msg);
+            return fmi2Error;
+        }
+    }
+    for (size_t i = 0; i < nvr; ++i) store(c, find_var(vr[i]), (double)value[i]);
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2SetInteger(fmi2Component component, const fmi2ValueReference vr[],
+                                      size_t nvr, const fmi2Integer value[])
+{
+    CHECK_ALLOWED("fmi2SetInteger", M_ANY);
+    CHECK_ARRAY("fmi2SetInteger", vr, nvr);
+    CHECK_ARRAY("fmi2SetInteger", value, nvr);
+    return set_int_like(c, "fmi2SetInteger", VT_INTEGER, vr, nvr, value);
+}
+
+FMI2_Export fmi2Status fmi2SetBoolean(fmi2Component component, const fmi2ValueReference vr[],
+                                      size_t nvr, const fmi2Boolean value[])
+{
+    CHECK_ALLOWED("fmi2SetBoolean", M_ANY);
+    CHECK_ARRAY("fmi2SetBoolean", vr, nvr);
+    CHECK_ARRAY("fmi2SetBoolean", value, nvr);
+    return set_int_like(c, "fmi2SetBoolean", VT_BOOLEAN, vr, nvr, value);
+}
+
+FMI2_Export fmi2Status fmi2SetString(fmi2Component component, const fmi2ValueReference vr[],
+                                     size_t nvr, const fmi2String value[])
+{
+    CHECK_ALLOWED("fmi2SetString", M_ANY);
+    CHECK_ARRAY("fmi2SetString", vr, nvr);
+    CHECK_ARRAY("fmi2SetString", value, nvr);
+    if (nvr > 0) {
+        LOG_ERR(c, "fmi2SetString: unknown value reference %u (this FMU has no String variables)",
+                (unsigned)vr[0]);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+/* ---- co-simulation step ---------------------------------------------- */
+
+/* Whether the new step's inputs continue the last step's trajectory, so that
+ * the solver's history stays valid (no restart). */
+static int continues_last_step(const DynState *s, const DeaTrajectory *tr)
+{
+    const DeaTrajectory *p = &s->last_traj;
+    const double t_end = p->t0 + s->last_h;
+    const double x_end = dea_trajectory_position(p, t_end);
+    const double v_end = dea_trajectory_velocity(p, t_end);
+    /* a mismatch at rounding level is no discontinuity: the caller's profile
+     * and the polynomial above round differently */
+    const double x_tol = 1e-10 * fabs(x_end);
+    const double v_tol = 1e-8 * fmax(fabs(v_end), fabs(tr->v0)) + 1e-15;
+    return tr->V_B == p->V_B && fabs(tr->x0 - x_end) <= x_tol && fabs(tr->v0 - v_end) <= v_tol;
+}
+
+FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoint,
+                                  fmi2Real communicationStepSize,
+                                  fmi2Boolean noSetFMUStatePriorToCurrentPoint)
+{
+    (void)noSetFMUStatePriorToCurrentPoint;
+    CHECK_ALLOWED("fmi2DoStep", ALLOWED_DO_STEP);
+    DynState *s = &c->s;
+    const double t = currentCommunicationPoint, h = communicationStepSize;
+    if (!(isfinite(h) && h > 0.0)) {
+        LOG_ERR(c, "fmi2DoStep: communicationStepSize = %g is out of range: allowed range is (0, inf)", h);
+        return fmi2Error;
+    }
+    if (!(fabs(t - s->time) <= 1e-9 * fmax(1.0, fabs(s->time)))) {
+        LOG_ERR(c, "fmi2DoStep: currentCommunicationPoint = %.17g s is not the FMU's time %.17g s "
+                   "(the last communication point)",
+                t, s->time);
+        return fmi2Error;
+    }
+    const double t_end = s->time + h;
+    if (s->stop_time_defined && t_end > s->stop_time + 1e-9 * fmax(1.0, fabs(s->stop_time))) {
+        LOG_DISCARD(c, "fmi2DoStep: the step to t = %.17g s goes past stopTime = %.17g s", t_end,
+                    s->stop_time);
+        s->terminated = 1;
+        s->mode = M_STEP_FAILED;
+        return fmi2Discard;
+    }
+
+    DeaTrajectory tr = {s->time, s->inputs.x, s->inputs.v, s->inputs.a, s->inputs.V_B};
+    double x_min, x_max;
+    dea_trajectory_range(&tr, h, &x_min, &x_max);
+    if (!inputs_usable(c, &s->inputs, c->msg, sizeof c->msg) ||
+        dea_position_check(&c->model, x_min, "x (smallest position within the step)", c->msg,
+                           sizeof c->msg) != 0 ||
+        dea_position_check(&c->model, x_max, "x (largest position within the step)", c->msg,
+                           sizeof c->msg) != 0) {
+        LOG_DISCARD(c, "fmi2DoStep at t = %.17g s refused: %s", s->time, c->msg);
+        s->mode = M_STEP_FAILED;
+        return fmi2Discard;
+    }
+
+    if (s->restart_pending || !continues_last_step(s, &tr)) {
+        double scale[DEA_NSTATES];
+        dea_state_scales(&c->model, &s->inputs, s->y, scale);
+        const SolverLimits lim = solver_limits(&s->params);
+        if (cvd_restart(&c->solver, s->time, s->y, scale, s->rtol, &lim, c->msg, sizeof c->msg) != 0) {
+            LOG_ERR(c, "fmi2DoStep: %s", c->msg);
+            return fmi2Error;
+        }
+        LOG_EVENT(c, "t = %.17g s: solver restarted (inputs discontinuous or state restored)", s->time);
+        s->restart_pending = 0;
+    }
+
+    double y[DEA_NSTATES];
+    if (cvd_advance(&c->solver, &tr, t_end, y, c->msg, sizeof c->msg) != 0) {
+        /* the FMU stays exactly at the start of the failed step */
+        s->restart_pending = 1;
+        s->mode = M_STEP_FAILED;
+        LOG_DISCARD(c, "fmi2DoStep from t = %.17g s with h = %.17g s failed: %s; the FMU stays at "
+                       "t = %.17g s, retry with a smaller step or looser solver limits",
+                    s->time, h, c->msg, s->time);
+        return fmi2Discard;
+    }
+    memcpy(s->y, y, sizeof y);
+    s->time = t_end;
+    s->last_successful_time = t_end;
+    s->last_traj = tr;
+    s->last_h = h;
+    s->tau_out = h;
+    s->outputs_dirty = 1;
+    s->mode = M_STEP_COMPLETE;
+    if (update_outputs(c, "fmi2DoStep") != fmi2OK) return fmi2Error; /* cannot happen: x checked */
+    return check_warnings(c);
+}
+
+FMI2_Export fmi2Status fmi2CancelStep(fmi2Component component)
+{
+    CHECK_ALLOWED("fmi2CancelStep", M_ANY);
+    LOG_ERR(c, "fmi2CancelStep: fmi2DoStep never returns fmi2Pending here, there is nothing to cancel");
+    return fmi2Error;
+}
+
+FMI2_Export fmi2Status fmi2SetRealInputDerivatives(fmi2Component component,
+                                                   const fmi2ValueReference vr[], size_t nvr,
+                                                   const fmi2Integer order[], const fmi2Real value[])
+{
+    (void)vr, (void)nvr, (void)order, (void)value;
+    CHECK_ALLOWED("fmi2SetRealInputDerivatives", M_ANY);
+    LOG_ERR(c, "fmi2SetRealInputDerivatives: canInterpolateInputs is false; set the inputs v and a "
+               "instead");
+    return fmi2Error;
+}
+
+FMI2_Export fmi2Status fmi2GetRealOutputDerivatives(fmi2Component component,
+                                                    const fmi2ValueReference vr[], size_t nvr,
+                                                    const fmi2Integer order[], fmi2Real value[])
+{
+    (void)vr, (void)nvr, (void)order, (void)value;
+    CHECK_ALLOWED("fmi2GetRealOutputDerivatives", M_ANY);
+    LOG_ERR(c, "fmi2GetRealOutputDerivatives: maxOutputDerivativeOrder is 0");
+    return fmi2Error;
+}
+
+FMI2_Export fmi2Status fmi2GetStatus(fmi2Component component, const fmi2StatusKind s,
+                                     fmi2Status *value)
+{
+    (void)value;
+    CHECK_ALLOWED("fmi2GetStatus", ALLOWED_STATUS);
+    LOG_ERR(c, "fmi2GetStatus: status kind %d is not provided (fmi2DoStep never returns fmi2Pending)",
+            (int)s);
+    return fmi2Error;
+}
+
+FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component component, const fmi2StatusKind s,
+                                         fmi2Real *value)
+{
+    CHECK_ALLOWED("fmi2GetRealStatus", ALLOWED_STATUS);
+    if (s != fmi2LastSuccessfulTime || !value) {
+        LOG_ERR(c, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is provided, with a non-NULL value");
+        return fmi2Error;
+    }
+    *value = c->s.last_successful_time;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2GetIntegerStatus(fmi2Component component, const fmi2StatusKind s,
+                                            fmi2Integer *value)
+{
+    (void)value;
+    CHECK_ALLOWED("fmi2GetIntegerStatus", ALLOWED_STATUS);
+    LOG_ERR(c, "fmi2GetIntegerStatus: status kind %d is not provided", (int)s);
+    return fmi2Error;
+}
+
+FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component component, const fmi2StatusKind s,
+                                            fmi2Boolean *value)
+{
+    CHECK_ALLOWED("fmi2GetBooleanStatus", ALLOWED_STATUS);
+    if (s != fmi2Terminated || !value) {
+        LOG_ERR(c, "fmi2GetBooleanStatus: only fmi2Terminated is provided, with a non-NULL value");
+        return fmi2Error;
+    }
+    *value = c->s.terminated ? fmi2True : fmi2False;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2GetStringStatus(fmi2Component component, const fmi2StatusKind s,
+                                           fmi2String *value)
+{
+    (void)value;
+    CHECK_ALLOWED("fmi2GetStringStatus", ALLOWED_STATUS);
+    LOG_ERR(c, "fmi2GetStringStatus: status kind %d is not provided", (int)s);
+    return fmi2Error;
+}
+
+/* ---- FMU state ------------------------------------------------------- */
+
+/* After a state is taken or restored the next step restarts the solver, so
+ * that the run going on from the snapshot and a run restored from it are
+ * identical bit for bit (CVODE's internal history cannot be saved). */
+static void after_restore(Instance *c)
+{
+    c->model_valid = 0;
+    c->s.restart_pending = 1;
+    c->s.outputs_dirty = 1;
+    if (c->s.mode & (M_RUNNING | M_TERMINATED)) ensure_model(c, "fmi2SetFMUstate");
+}
+
+FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component component, fmi2FMUstate *FMUstate)
+{
+    CHECK_ALLOWED("fmi2GetFMUstate", M_ANY);
+    if (!FMUstate) {
+        LOG_ERR(c, "fmi2GetFMUstate: FMUstate is NULL");
+        return fmi2Error;
+    }
+    c->s.restart_pending = 1;
+    SavedState *saved = *FMUstate ? (SavedState *)*FMUstate : malloc(sizeof *saved);
+    if (!saved) {
+        LOG_ERR(c, "fmi2GetFMUstate: out of memory");
+        return fmi2Error;
+    }
+    if (*FMUstate && saved->magic != STATE_MAGIC) {
+        LOG_ERR(c, "fmi2GetFMUstate: *FMUstate is not a state of this FMU");
+        return fmi2Error;
+    }
+    saved->magic = STATE_MAGIC;
+    memcpy(&saved->s, &c->s, sizeof c->s);
+    *FMUstate = saved;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component component, fmi2FMUstate FMUstate)
+{
+    CHECK_ALLOWED("fmi2SetFMUstate", M_ANY);
+    const SavedState *saved = FMUstate;
+    if (!saved || saved->magic != STATE_MAGIC) {
+        LOG_ERR(c, "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU");
+        return fmi2Error;
+    }
+    memcpy(&c->s, &saved->s, sizeof c->s);
+    after_restore(c);
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component component, fmi2FMUstate *FMUstate)
+{
+    CHECK_ALLOWED("fmi2FreeFMUstate", M_ANY);
+    if (!FMUstate || !*FMUstate) return fmi2OK;
+    SavedState *saved = *FMUstate;
+    if (saved->magic != STATE_MAGIC) {
+        LOG_ERR(c, "fmi2FreeFMUstate: FMUstate is not a state of this FMU");
+        return fmi2Error;
+    }
+    saved->magic = 0;
+    free(saved);
+    *FMUstate = NULL;
+    return fmi2OK;
+}
+
+/* Blob: header (magic, format, payload size, GUID hash, checksum), DynState. */
+typedef struct {
+    uint32_t magic, format;
+    uint64_t payload_size, guid_hash, checksum;
+} BlobHeader;
+
+static uint64_t fnv1a(const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+#define BLOB_SIZE (sizeof(BlobHeader) + sizeof(DynState))
+
+FMI2_Export fmi2Status fmi2SerializedFMUstateSize(fmi2Component component, fmi2FMUstate FMUstate,
+                                                  size_t *size)
+{
+    CHECK_ALLOWED("fmi2SerializedFMUstateSize", M_ANY);
+    const SavedState *saved = FMUstate;
+    if (!saved || saved->magic != STATE_MAGIC || !size) {
+        LOG_ERR(c, "fmi2SerializedFMUstateSize: FMUstate is not a state of this FMU, or size is NULL");
+        return fmi2Error;
+    }
+    *size = BLOB_SIZE;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component component, fmi2FMUstate FMUstate,
+                                             fmi2Byte serializedState[], size_t size)
+{
+    CHECK_ALLOWED("fmi2SerializeFMUstate", M_ANY);
+    const SavedState *saved = FMUstate;
+    if (!saved || saved->magic != STATE_MAGIC || !serializedState) {
+        LOG_ERR(c, "fmi2SerializeFMUstate: FMUstate is not a state of this FMU, or the buffer is NULL");
+        return fmi2Error;
+    }
+    if (size < BLOB_SIZE) {
+        LOG_ERR(c, "fmi2SerializeFMUstate: buffer of %zu bytes is too small: %zu needed", size,
+                (size_t)BLOB_SIZE);
+        return fmi2Error;
+    }
+    BlobHeader hdr = {BLOB_MAGIC, BLOB_FORMAT, sizeof(DynState), fnv1a(DEA_GUID, strlen(DEA_GUID)),
+                      fnv1a(&saved->s, sizeof saved->s)};
+    memcpy(serializedState, &hdr, sizeof hdr);
+    memcpy(serializedState + sizeof hdr, &saved->s, sizeof saved->s);
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component component,
+                                               const fmi2Byte serializedState[], size_t size,
+                                               fmi2FMUstate *FMUstate)
+{
+    CHECK_ALLOWED("fmi2DeSerializeFMUstate", M_ANY);
+    if (!serializedState || !FMUstate) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: serializedState or FMUstate is NULL");
+        return fmi2Error;
+    }
+    BlobHeader hdr;
+    if (size < sizeof hdr) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: blob of %zu bytes is truncated: %zu expected", size,
+                (size_t)BLOB_SIZE);
+        return fmi2Error;
+    }
+    memcpy(&hdr, serializedState, sizeof hdr);
+    if (hdr.magic != BLOB_MAGIC) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: not a ConstantForceDEA state blob (bad magic)");
+        return fmi2Error;
+    }
+    if (hdr.format != BLOB_FORMAT || hdr.guid_hash != fnv1a(DEA_GUID, strlen(DEA_GUID))) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: blob comes from another version of the FMU (format %u, "
+                   "expected %u with GUID %s)",
+                (unsigned)hdr.format, BLOB_FORMAT, DEA_GUID);
+        return fmi2Error;
+    }
+    if (hdr.payload_size != sizeof(DynState) || size != BLOB_SIZE) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: blob of %zu bytes has the wrong size: %zu expected", size,
+                (size_t)BLOB_SIZE);
+        return fmi2Error;
+    }
+    DynState s;
+    memcpy(&s, serializedState + sizeof hdr, sizeof s);
+    if (fnv1a(&s, sizeof s) != hdr.checksum) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: blob is damaged (checksum mismatch)");
+        return fmi2Error;
+    }
+    if (!(s.mode & M_ANY) || (s.mode & (s.mode - 1))) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: blob holds an invalid mode %d", s.mode);
+        return fmi2Error;
+    }
+    SavedState *saved = *FMUstate ? (SavedState *)*FMUstate : malloc(sizeof *saved);
+    if (!saved) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: out of memory");
+        return fmi2Error;
+    }
+    saved->magic = STATE_MAGIC;
+    saved->s = s;
+    *FMUstate = saved;
+    return fmi2OK;
+}
+
+FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component component,
+                                                    const fmi2ValueReference vUnknown_ref[],
+                                                    size_t nUnknown,
+                                                    const fmi2ValueReference vKnown_ref[],
+                                                    size_t nKnown, const fmi2Real dvKnown[],
+                                                    fmi2Real dvUnknown[])
+{
+    (void)vUnknown_ref, (void)nUnknown, (void)vKnown_ref, (void)nKnown, (void)dvKnown,
+        (void)dvUnknown;
+    CHECK_ALLOWED("fmi2GetDirectionalDerivative", M_ANY);
+    LOG_ERR(c, "fmi2GetDirectionalDerivative: providesDirectionalDerivative is false");
+    return fmi2Error;
+}
+
+/* ---- Model Exchange functions: exported, refused --------------------- */
+
+#define ME_ONLY(fn)                                                                        \
+    do {                                                                                   \
+        Instance *c = (Instance *)component;                                               \
+        if (c) LOG_ERR(c, "%s belongs to Model Exchange; this FMU is Co-Simulation only", fn); \
+        return fmi2Error;                                                                  \
+    } while (0)
+
+FMI2_Export fmi2Status fmi2EnterEventMode(fmi2Component component) { ME_ONLY("fmi2EnterEventMode"); }
+
+FMI2_Export fmi2Status fmi2NewDiscreteStates(fmi2Component component, fmi2EventInfo *info)
+{
+    (void)info;
+    ME_ONLY("fmi2NewDiscreteStates");
+}
+
+FMI2_Export fmi2Status fmi2EnterContinuousTimeMode(fmi2Component component)
+{
+    ME_ONLY("fmi2EnterContinuousTimeMode");
+}
+
+FMI2_Export fmi2Status fmi2CompletedIntegratorStep(fmi2Component component,
+                                                   fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                                   fmi2Boolean *enterEventMode,
+                                                   fmi2Boolean *terminateSimulation)
+{
+    (void)noSetFMUStatePriorToCurrentPoint, (void)enterEventMode, (void)terminateSimulation;
+    ME_ONLY("fmi2CompletedIntegratorStep");
+}
+
+FMI2_Export fmi2Status fmi2SetTime(fmi2Component component, fmi2Real time)
+{
+    (void)time;
+    ME_ONLY("fmi2SetTime");
+}
+
+FMI2_Export fmi2Status fmi2SetContinuousStates(fmi2Component component, const fmi2Real x[], size_t nx)
+{
+    (void)x, (void)nx;
+    ME_ONLY("fmi2SetContinuousStates");
+}
+
+FMI2_Export fmi2Status fmi2GetDerivatives(fmi2Component component, fmi2Real derivatives[], size_t nx)
+{
+    (void)derivatives, (void)nx;
+    ME_ONLY("fmi2GetDerivatives");
+}
+
+FMI2_Export fmi2Status fmi2GetEventIndicators(fmi2Component component, fmi2Real eventIndicators[],
+                                              size_t ni)
+{
+    (void)eventIndicators, (void)ni;
+    ME_ONLY("fmi2GetEventIndicators");
+}
+
+FMI2_Export fmi2Status fmi2GetContinuousStates(fmi2Component component, fmi2Real x[], size_t nx)
+{
+    (void)x, (void)nx;
+    ME_ONLY("fmi2GetContinuousStates");
+}
+
+FMI2_Export fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component component,
+                                                         fmi2Real x_nominal[], size_t nx)
+{
+    (void)x_nominal, (void)nx;
+    ME_ONLY("fmi2GetNominalsOfContinuousStates");
+}

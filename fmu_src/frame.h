@@ -1,0 +1,43 @@
+/* Compliant frame of the seed (eqs. 24-38): two identical slider-crank
+ * mechanisms (pseudo-rigid-body model) driving one slider, the platform, at
+ * r_s = x.  The slider runs on the line through the crank pivot.  The three
+ * joints of each half are torsion springs, undeflected at r_s = r_s0.
+ * Pure functions over plain structs. */
+#ifndef FRAME_H
+#define FRAME_H
+
+#define FRAME_JOINTS 3
+
+typedef struct {
+    double r_c;             /* crank length (m) */
+    double r_r;             /* connecting-rod length (m) */
+    double r_s0;            /* slider position of the undeflected frame (m) */
+    double K[FRAME_JOINTS]; /* joint stiffness crank-ground, crank-rod, rod-slider (N.m/rad) */
+} FrameParams;
+
+typedef struct {
+    double theta_c; /* crank angle, in (0, pi) */
+    double theta_r; /* rod angle, -asin(r_c sin(theta_c) / r_r) */
+    double beta_c;  /* d theta_c / d r_s, eq. (29) */
+    double beta_r;  /* d theta_r / d r_s, eq. (29) */
+} FrameKinematics;
+
+/* Open interval of slider positions the linkage reaches: |r_r - r_c| < r_s < r_r + r_c. */
+void frame_reach(const FrameParams *p, double *r_s_min, double *r_s_max);
+/* 1 if r_s lies strictly inside the reach. */
+int frame_reaches(const FrameParams *p, double r_s);
+/* Position and velocity analysis, eqs. (26) and (29); r_s must be in reach. */
+FrameKinematics frame_kinematics(const FrameParams *p, double r_s);
+/* Joint rotations from the undeflected frame, eq. (31)-(33):
+ * [th_c, th_c - th_r, th_r] at r_s minus the same at r_s0. */
+void frame_joint_deflections(const FrameParams *p, double r_s, double d[FRAME_JOINTS]);
+/* Energy stored in the joints of both halves, 2 * 1/2 sum K_j d_j^2 (J). */
+double frame_joint_energy(const FrameParams *p, double r_s);
+/* Elastic frame force 2 T^t e_Cm of eq. (38): the force on the platform along
+ * x from the joint springs of both halves (positive = must be pulled out). */
+double frame_spring_force(const FrameParams *p, double r_s);
+/* Whole frame force of eq. (38): springs plus the platform inertia and
+ * gravity of eq. (30), 2 e_Is = (m_s + m_eq)(a + g). */
+double frame_force(const FrameParams *p, double r_s, double moving_mass, double a, double g);
+
+#endif

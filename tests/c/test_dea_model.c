@@ -1,0 +1,104 @@
+/* Assembly: parameter checks, initial state, RHS and its analytic Jacobian. */
+#include <string.h>
+
+#include "check.h"
+#include "dea_model.h"
+
+static DeaParams defaults(void)
+{
+    DeaParams p;
+    memset(&p, 0, sizeof p);
+    p.film.x_ref = 0.005, p.film.y_ref = 0.0333, p.film.z_ref = 0.0005, p.film.lambda_p = 3.0;
+    p.film.eps_r = 4.5, p.film.m_eq = 2.7e-5, p.film.E_breakdown = 2.5e8, p.film.relaxed_at_start = 1;
+    p.elec.R_E = 1e5, p.elec.R_L = 2e11;
+    p.ogden.mu1 = 103800.0, p.ogden.alpha1 = 1.788, p.ogden.mu2 = 4.27, p.ogden.alpha2 = 6.696;
+    p.prony.c1 = 0.397, p.prony.nu1 = 1.333, p.prony.c2 = 0.381, p.prony.nu2 = 0.0754;
+    p.frame.enabled = 1, p.frame.r_c = 0.0489, p.frame.r_r = 0.06, p.frame.r_s0 = 0.0821;
+    p.frame.K1 = 0.0172, p.frame.K2 = 0.0025, p.frame.K3 = 0.331, p.frame.m_s = 0.01;
+    p.solver.max_steps = 1000, p.solver.max_order = 5, p.solver.max_err_test_fails = 7;
+    p.solver.max_conv_fails = 10;
+    return p;
+}
+
+static int refused(DeaParams p, const char *needle)
+{
+    DeaModel m;
+    char msg[512] = "";
+    const int bad = dea_model_build(&p, &m, msg, sizeof msg) != 0;
+    if (bad && !strstr(msg, needle)) fprintf(stderr, "message '%s' lacks '%s'\n", msg, needle);
+    return bad && strstr(msg, needle) != NULL;
+}
+
+int main(void)
+{
+    DeaParams p = defaults();
+    DeaModel m;
+    char msg[512];
+    CHECK(dea_model_build(&p, &m, msg, sizeof msg) == 0);
+
+    /* refused parameters name themselves, their value and the allowed range */
+    DeaParams b = p;
+    b.film.x_ref = -1.0;
+    CHECK(refused(b, "film.x_ref = -1 is out of range: allowed range is (0, inf)"));
+    b = p, b.prony.c1 = 0.7;
+    CHECK(refused(b, "prony.c1 + prony.c2"));
+    b = p, b.prony.c2 = -0.1;
+    CHECK(refused(b, "prony.c2 = -0.10000000000000001"));
+    b = p, b.film.lambda_p = 0.9;
+    CHECK(refused(b, "film.lambda_p = 0.90000000000000002 is out of range: allowed range is [1, inf)"));
+    b = p, b.prony.nu1 = 0.0;
+    CHECK(refused(b, "prony.nu1 = 0"));
+    b = p, b.ogden.mu1 = -1.0;
+    CHECK(refused(b, "ogden.mu1 * ogden.alpha1"));
+    b = p, b.frame.r_s0 = 0.2;
+    CHECK(refused(b, "frame.r_s0 = 0.20000000000000001 m is out of range"));
+    b = p, b.frame.enabled = 0, b.frame.r_s0 = 0.2;
+    CHECK(dea_model_build(&b, &m, msg, sizeof msg) == 0); /* no frame, no reach */
+    CHECK(dea_model_build(&p, &m, msg, sizeof msg) == 0);
+    CHECK(dea_position_check(&m, 0.02, "x", msg, sizeof msg) == 0);
+    CHECK(dea_position_check(&m, 0.0, "x", msg, sizeof msg) != 0 && strstr(msg, "x = 0 m"));
+    CHECK(dea_position_check(&m, 0.2, "x", msg, sizeof msg) != 0 && strstr(msg, "reaches"));
+    CHECK(dea_position_check(&m, NAN, "x", msg, sizeof msg) != 0);
+
+    /* initial state: electrical steady state and a relaxed film */
+    DeaInputs in = {4000.0, 0.02, 0.0, 0.0};
+    double y[DEA_NSTATES], ydot[DEA_NSTATES];
+    dea_initial_state(&m, &in, y);
+    DeaTrajectory tr = {0.0, in.x, 0.0, 0.0, in.V_B};
+    dea_rhs(&m, &tr, 0.0, y, ydot);
+    CHECK_CLOSE(ydot[ST_Q], 0.0, 0.0, 1e-12 * y[ST_Q] / (m.circ.R_E * film_capacitance(&m.geom, in.x)));
+    CHECK_CLOSE(ydot[ST_H1], 0.0, 0.0, 1e-9);
+    CHECK_CLOSE(ydot[ST_H2], 0.0, 0.0, 1e-9);
+    DeaOutputs o;
+    dea_outputs(&m, in.x, 0.0, in.V_B, y, &o);
+    CHECK_CLOSE(o.F_f, o.F_ve + o.F_em, 1e-15, 0.0);
+    CHECK_CLOSE(o.F_a, o.F_f + o.F_s, 1e-15, 0.0);
+    CHECK_CLOSE(o.V_DE, 4000.0 * m.circ.R_L / (m.circ.R_E + m.circ.R_L), 1e-14, 0.0);
+
+    /* trajectory range includes the parabola's vertex */
+    DeaTrajectory up = {1.0, 0.02, 0.01, -0.02, 0.0};
+    double lo, hi;
+    dea_trajectory_range(&up, 1.0, &lo, &hi);
+    CHECK_CLOSE(hi, 0.02 + 0.01 * 0.5 - 0.5 * 0.02 * 0.25, 1e-14, 0.0);
+    CHECK_CLOSE(lo, 0.02, 1e-14, 0.0);
+
+    /* analytic Jacobian against finite differences, on a moving trajectory */
+    DeaTrajectory mv = {0.0, 0.02, 0.001, 0.0005, 3000.0};
+    double yy[DEA_NSTATES] = {2e-6, -3e4, -1e4, 1e-3, 1e-4, 1e-8, 1e-5};
+    double J[DEA_NSTATES][DEA_NSTATES];
+    dea_jacobian(&m, &mv, 0.3, yy, J);
+    for (int j = 0; j < DEA_NSTATES; ++j) {
+        double yp[DEA_NSTATES], ym[DEA_NSTATES], fp[DEA_NSTATES], fm[DEA_NSTATES];
+        memcpy(yp, yy, sizeof yy);
+        memcpy(ym, yy, sizeof yy);
+        const double hj = 1e-6 * fabs(yy[j]);
+        yp[j] += hj, ym[j] -= hj;
+        dea_rhs(&m, &mv, 0.3, yp, fp);
+        dea_rhs(&m, &mv, 0.3, ym, fm);
+        for (int i = 0; i < DEA_NSTATES; ++i) {
+            const double fd = (fp[i] - fm[i]) / (2.0 * hj);
+            CHECK_CLOSE(J[i][j], fd, 1e-6, 1e-9 * fabs(J[i][i]) + 1e-300);
+        }
+    }
+    return check_report("dea_model");
+}

@@ -1,0 +1,50 @@
+/* Frame: kinematic closure, eq. (29) against finite differences, and the
+ * frame force of eq. (38) against the virtual work of the joint springs. */
+#include "check.h"
+#include "frame.h"
+
+static const FrameParams FR = {0.0489, 0.06, 0.0821, {0.0172, 0.0025, 0.331}};
+
+static double theta_c_of(double r_s) { return frame_kinematics(&FR, r_s).theta_c; }
+static double theta_r_of(double r_s) { return frame_kinematics(&FR, r_s).theta_r; }
+static double energy_of(double r_s) { return frame_joint_energy(&FR, r_s); }
+
+int main(void)
+{
+    double lo, hi;
+    frame_reach(&FR, &lo, &hi);
+    CHECK_CLOSE(lo, 0.06 - 0.0489, 1e-15, 0.0);
+    CHECK_CLOSE(hi, 0.06 + 0.0489, 1e-15, 0.0);
+    CHECK(frame_reaches(&FR, 0.014) && frame_reaches(&FR, 0.036));
+    CHECK(!frame_reaches(&FR, 0.01) && !frame_reaches(&FR, 0.11) && !frame_reaches(&FR, lo));
+
+    for (double r_s = 0.012; r_s < 0.108; r_s += 0.004) {
+        const FrameKinematics k = frame_kinematics(&FR, r_s);
+        /* eq. (26): loop closure with the slider on the line through the pivot */
+        CHECK_CLOSE(FR.r_c * cos(k.theta_c) + FR.r_r * cos(k.theta_r), r_s, 1e-13, 0.0);
+        CHECK_CLOSE(FR.r_c * sin(k.theta_c) + FR.r_r * sin(k.theta_r), 0.0, 0.0, 1e-15);
+        CHECK(k.theta_c > 0.0 && k.theta_c < 3.14159265358979);
+        /* eq. (29) */
+        CHECK_CLOSE(k.beta_c, CENTRAL_DIFF(theta_c_of, r_s, 1e-8), 1e-6, 0.0);
+        CHECK_CLOSE(k.beta_r, CENTRAL_DIFF(theta_r_of, r_s, 1e-8), 1e-6, 0.0);
+        /* eq. (38) = 2 dU_half / dr_s (virtual work) */
+        CHECK_CLOSE(frame_spring_force(&FR, r_s), CENTRAL_DIFF(energy_of, r_s, 1e-7), 1e-6, 1e-12);
+    }
+    /* undeflected frame: no energy and no force */
+    CHECK_CLOSE(frame_joint_energy(&FR, FR.r_s0), 0.0, 0.0, 1e-18);
+    CHECK_CLOSE(frame_spring_force(&FR, FR.r_s0), 0.0, 0.0, 1e-15);
+    /* a frame precompressed below r_s0 pushes outward: F_s < 0 */
+    CHECK(frame_spring_force(&FR, 0.03) < 0.0);
+    /* inertia and gravity of eq. (30): (m_s + m_eq)(a + g) */
+    CHECK_CLOSE(frame_force(&FR, 0.03, 0.01, 2.0, 9.81) - frame_spring_force(&FR, 0.03), 0.01 * 11.81,
+                1e-12, 0.0);
+
+    /* joint rotations [th_c, th_c - th_r, th_r] by hand at one point */
+    double d[FRAME_JOINTS];
+    frame_joint_deflections(&FR, 0.03, d);
+    const FrameKinematics k = frame_kinematics(&FR, 0.03), k0 = frame_kinematics(&FR, FR.r_s0);
+    CHECK_CLOSE(d[0], k.theta_c - k0.theta_c, 1e-15, 0.0);
+    CHECK_CLOSE(d[1], (k.theta_c - k.theta_r) - (k0.theta_c - k0.theta_r), 1e-15, 0.0);
+    CHECK_CLOSE(d[2], k.theta_r - k0.theta_r, 1e-15, 0.0);
+    return check_report("frame");
+}
