@@ -115,6 +115,17 @@ typedef struct {
     char msg[1024];
 } Instance;
 
+/* Hands a finished text to the logger.  The logger treats its message as a
+ * format and some loggers (ctypes ones) pass no arguments along: the text is
+ * the format itself, with any '%' taken out. */
+static void log_raw(fmi2CallbackLogger logger, fmi2ComponentEnvironment env, const char *name,
+                    fmi2Status status, const char *category, char *text)
+{
+    for (char *p = text; *p; ++p)
+        if (*p == '%') *p = ' ';
+    logger(env, name ? name : "", status, category, text);
+}
+
 static void log_message(Instance *c, fmi2Status status, int category, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -130,10 +141,7 @@ static void log_message(Instance *c, fmi2Status status, int category, const char
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    /* the logger treats its message as a format: never hand it a bare '%' */
-    for (char *p = text; *p; ++p)
-        if (*p == '%') *p = ' ';
-    c->logger(c->env, c->name ? c->name : "", status, LOG_CATEGORY_NAMES[category], "%s", text);
+    log_raw(c->logger, c->env, c->name, status, LOG_CATEGORY_NAMES[category], text);
 }
 
 #define LOG_ERR(c, ...) log_message((c), fmi2Error, LOG_ERROR, __VA_ARGS__)
@@ -345,17 +353,17 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
     fmi2CallbackLogger logger = functions ? functions->logger : NULL;
     fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
     const char *name = instanceName ? instanceName : "";
+    char text[512];
     if (fmuType != fmi2CoSimulation) {
-        if (logger)
-            logger(env, name, fmi2Error, "logStatusError",
-                   "fmi2Instantiate: ConstantForceDEA supports Co-Simulation only");
+        snprintf(text, sizeof text, "fmi2Instantiate: fmuType %d refused: ConstantForceDEA supports "
+                 "Co-Simulation (fmi2CoSimulation = 1) only", (int)fmuType);
+        if (logger) log_raw(logger, env, name, fmi2Error, "logStatusError", text);
         return NULL;
     }
     if (!fmuGUID || strcmp(fmuGUID, DEA_GUID) != 0) {
-        if (logger)
-            logger(env, name, fmi2Error, "logStatusError",
-                   "fmi2Instantiate: GUID '%s' does not match this binary's '%s'",
-                   fmuGUID ? fmuGUID : "(NULL)", DEA_GUID);
+        snprintf(text, sizeof text, "fmi2Instantiate: GUID '%.100s' does not match this binary's '%s'",
+                 fmuGUID ? fmuGUID : "(NULL)", DEA_GUID);
+        if (logger) log_raw(logger, env, name, fmi2Error, "logStatusError", text);
         return NULL;
     }
     Instance *c = calloc(1, sizeof *c);

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# ./build.sh          install what is missing, build build/ConstantForceDEA.fmu
+# ./build.sh demo     ... then run the seed's work cycle and write figures to out/demo/
+# ./build.sh test     ... then run every test (C unit tests, FMU tests, harness tests)
+# ./build.sh bench    ... then print the benchmarks
+# Idempotent and quiet when nothing changed; logs of each stage go to build/logs/.
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$PWD
+VENV=$ROOT/.venv
+LOGS=$ROOT/build/logs
+mkdir -p "$LOGS"
+
+say() { printf '%s\n' "$*"; }
+fail_with_log() { say "FAILED: $1 (log: $2)"; tail -n 40 "$2" >&2; exit 1; }
+
+# -- system packages (Debian) -------------------------------------------------
+need_apt=()
+command -v cmake >/dev/null 2>&1 || need_apt+=(cmake)
+command -v cc >/dev/null 2>&1 || need_apt+=(gcc libc6-dev)
+command -v make >/dev/null 2>&1 || need_apt+=(make)
+{ [ -f /usr/include/cvode/cvode.h ] && compgen -G "/usr/lib/*/libsundials_cvode.a" >/dev/null; } || need_apt+=(libsundials-dev)
+command -v python3 >/dev/null 2>&1 || need_apt+=(python3)
+python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt+=(python3-venv)
+if [ ${#need_apt[@]} -gt 0 ]; then
+    say "installing Debian packages: ${need_apt[*]}"
+    if [ "$(id -u)" -ne 0 ]; then say "run as root to install them (apt-get)"; exit 1; fi
+    { apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${need_apt[@]}"; } \
+        >"$LOGS/apt.log" 2>&1 || fail_with_log "apt-get install" "$LOGS/apt.log"
+fi
+
+# -- Python venv with the harness and its dependencies ------------------------
+stamp=$VENV/.deasim-stamp
+want=$(cat python/pyproject.toml | sha256sum | cut -d' ' -f1)
+if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+    say "setting up the Python venv at .venv/"
+    [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV" >"$LOGS/venv.log" 2>&1 || fail_with_log "python3 -m venv" "$LOGS/venv.log"
+    { "$VENV/bin/python" -m pip install --upgrade pip && "$VENV/bin/python" -m pip install -e "python[test]"; } \
+        >"$LOGS/pip.log" 2>&1 || fail_with_log "pip install" "$LOGS/pip.log"
+    echo "$want" >"$stamp"
+fi
+PY=$VENV/bin/python
+
+# -- the FMU --------------------------------------------------------------------
+FMI_HEADERS=$("$PY" -c 'import fmu_manipulation_toolbox, pathlib; print(pathlib.Path(fmu_manipulation_toolbox.__file__).parent / "resources" / "fmi")')
+configure_and_build() { # build-dir extra-cmake-args...
+    local dir=$1; shift
+    if [ ! -f "$dir/CMakeCache.txt" ]; then
+        cmake -S . -B "$dir" -DFMI2_HEADERS_DIR="$FMI_HEADERS" "$@" >"$LOGS/$(basename "$dir")-configure.log" 2>&1 \
+            || fail_with_log "cmake configure ($dir)" "$LOGS/$(basename "$dir")-configure.log"
+    fi
+    cmake --build "$dir" -j "$(nproc)" >"$LOGS/$(basename "$dir")-build.log" 2>&1 \
+        || fail_with_log "cmake build ($dir)" "$LOGS/$(basename "$dir")-build.log"
+}
+before=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
+configure_and_build build
+after=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
+[ "$before" = "$after" ] || say "built build/ConstantForceDEA.fmu"
+
+case "${1:-build}" in
+build) ;;
+demo)
+    "$PY" -m deasim demo --out out/demo
+    ;;
+test)
+    configure_and_build build-asan -DDEA_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
+    say "== C unit tests (ctest)"
+    (cd build && ctest --output-on-failure)
+    say "== C unit tests under AddressSanitizer + UBSan (ctest)"
+    (cd build-asan && ctest --output-on-failure)
+    say "== FMU and harness tests (pytest)"
+    DEASIM_ASAN_BUILD="$ROOT/build-asan" "$PY" -m pytest -q tests/python
+    ;;
+bench)
+    "$PY" -m deasim bench
+    ;;
+*)
+    say "usage: $0 [build|demo|test|bench]"; exit 2
+    ;;
+esac

@@ -1,0 +1,5 @@
+import sys
+
+from deasim.cli import main
+
+sys.exit(main())

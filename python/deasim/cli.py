@@ -1,0 +1,174 @@
+"""Command line: python -m deasim {run,demo,crosscheck,reference,bench} ..."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from deasim.actuator import Actuator, FMUError, load_parameters
+from deasim.scenarios import MM, SCENARIOS, ScenarioOutput, phase
+
+
+class UsageError(Exception):
+    """A bad command-line value: reported in one line, exit code 2."""
+
+
+def parse_param(text: str) -> tuple[str, Any]:
+    if "=" not in text:
+        raise UsageError(f"--param {text!r}: expected NAME=VALUE, e.g. --param elec.R_E=2e5")
+    name, value = text.split("=", 1)
+    value = value.strip()
+    if value.lower() in ("true", "false"):
+        return name.strip(), value.lower() == "true"
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise UsageError(f"--param {name}: value {value!r} is not a number or true/false") from None
+
+
+def make_actuator(args: argparse.Namespace) -> Actuator:
+    params: dict[str, Any] = {}
+    if getattr(args, "params", None):
+        params.update(load_parameters(args.params))
+    for p in getattr(args, "param", None) or []:
+        k, v = parse_param(p)
+        params[k] = v
+    return Actuator(getattr(args, "fmu", None), params=params)
+
+
+def format_summary(summary: dict[str, Any], indent: int = 2) -> str:
+    lines: list[str] = []
+
+    def walk(d: dict[str, Any], depth: int) -> None:
+        for k, v in d.items():
+            pad = " " * (indent * depth)
+            if isinstance(v, dict):
+                lines.append(f"{pad}{k}:")
+                walk(v, depth + 1)
+            elif isinstance(v, float):
+                lines.append(f"{pad}{k}: {v:.6g}")
+            elif isinstance(v, list):
+                lines.append(f"{pad}{k}: " + ", ".join(f"{x:.6g}" if isinstance(x, float) else str(x) for x in v))
+            else:
+                lines.append(f"{pad}{k}: {v}")
+
+    walk(summary, 1)
+    return "\n".join(lines)
+
+
+def run_scenario(name: str, act: Actuator, out_dir: Path, quiet: bool, **kwargs: Any) -> ScenarioOutput:
+    from deasim.figures import write_figures
+
+    fn = SCENARIOS[name]
+    if "progress" in fn.__code__.co_varnames:
+        kwargs.setdefault("progress", not quiet)
+    result = fn(act, **kwargs)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    csv_path = result.write_csv(out_dir / f"{name}.csv")
+    (out_dir / f"{name}_summary.json").write_text(json.dumps(result.summary, indent=2) + "\n")
+    figs = write_figures(result, out_dir)
+    print(f"{name}: {csv_path}")
+    for f in figs:
+        print(f"  figure {f}")
+    print(format_summary(result.summary))
+    for w in sorted(set(sum((r.meta.get("warnings", []) for r in result.runs.values()), []))):
+        print(f"  FMU warning: {w}")
+    return result
+
+
+def thrust_table(out: ScenarioOutput, step_mm: float = 1.0) -> str:
+    r = out.runs["thrust"]
+    t_open = r.meta["t_open"]
+    op, cl = phase(r, 0.0, t_open), phase(r, t_open, r["time"][-1])
+    xs = np.arange(14.0, 36.0 + 1e-9, step_mm)
+    rows = ["   x (mm)   F_a ON (N)  F_a OFF (N)   F_f ON (N)  F_f OFF (N)"]
+    xo, xc = r["x"][op] / MM, r["x"][cl] / MM
+    oo, oc = np.argsort(xo), np.argsort(xc)
+    for x in xs:
+        vals = [np.interp(x, xo[oo], r[n][op][oo]) for n in ("F_a",)] + \
+               [np.interp(x, xc[oc], r[n][cl][oc]) for n in ("F_a",)] + \
+               [np.interp(x, xo[oo], r["F_f"][op][oo]), np.interp(x, xc[oc], r["F_f"][cl][oc])]
+        rows.append(f"{x:9.1f}" + "".join(f"{v:13.4f}" for v in vals))
+    return "\n".join(rows)
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    if args.name not in SCENARIOS:
+        raise UsageError(f"unknown scenario {args.name!r}; scenarios are {', '.join(SCENARIOS)}")
+    with make_actuator(args) as act:
+        run_scenario(args.name, act, Path(args.out), args.quiet)
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    with make_actuator(args) as act:
+        print("== work cycle at the defaults (4 kV, 14 -> 36 mm, closing at 0 V)")
+        run_scenario("work-cycle", act, out, args.quiet)
+        print("\n== thrust with the frame (4 kV, 0.8 mm/s peak speed)")
+        res = run_scenario("thrust", act, out, args.quiet)
+        print("\nthrust over the stroke:")
+        print(thrust_table(res))
+        s = res.summary
+        print(f"\nON-state thrust over {s['x_range_mm'][0]:g}-{s['x_range_mm'][1]:g} mm: "
+              f"{s['on_thrust_mean_N']:.3f} N, band {s['on_thrust_band_N']:.3f} N "
+              f"({s['on_thrust_band_percent']:.1f} % of the mean)")
+        print(f"figures and CSVs in {out.resolve()}")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from deasim.bench import main as bench_main
+
+    return bench_main(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="deasim", description="Constant-force DEA simulations through the ConstantForceDEA FMU")
+    p.add_argument("--fmu", help="path of ConstantForceDEA.fmu (default: build/ConstantForceDEA.fmu or $DEASIM_FMU)")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def common(sp: argparse.ArgumentParser) -> None:
+        sp.add_argument("--param", action="append", metavar="NAME=VALUE", help="set one FMU parameter (repeatable)")
+        sp.add_argument("--params", metavar="FILE.json", help="parameters in the form of parameters.json")
+        sp.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    r = sub.add_parser("run", help="run a named scenario: " + ", ".join(SCENARIOS))
+    r.add_argument("name")
+    r.add_argument("--out", default="out", help="output folder (default: out/)")
+    common(r)
+    r.set_defaults(func=cmd_run)
+
+    d = sub.add_parser("demo", help="work cycle and thrust at the defaults, with figures")
+    d.add_argument("--out", default="out/demo")
+    common(d)
+    d.set_defaults(func=cmd_demo)
+
+    b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
+    b.add_argument("--repeats", type=int, default=5)
+    b.set_defaults(func=cmd_bench)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except UsageError as exc:
+        print(f"deasim: error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"deasim: error: {exc}", file=sys.stderr)
+        return 2
+    except FMUError as exc:
+        print(f"deasim: the FMU refused: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("deasim: interrupted", file=sys.stderr)
+        return 130

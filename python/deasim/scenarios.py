@@ -1,0 +1,294 @@
+"""The seed's experiments as named scenarios.
+
+Each scenario function takes an Actuator (whose parameters it leaves alone
+unless the experiment itself fixes one, as the ramp-hold test disables the
+frame) and returns a ScenarioOutput: the runs, and the summary numbers the
+CLI prints and the tests check against the runs' own data.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from deasim.actuator import Actuator, Result
+from deasim.profiles import MotionProfile, VoltageProfile
+
+MM = 1e-3
+
+
+@dataclass
+class ScenarioOutput:
+    name: str
+    runs: dict[str, Result]
+    summary: dict[str, Any]
+    notes: list[str] = field(default_factory=list)
+
+    def write_csv(self, path: str | Path, sample_every: float | None = None) -> Path:
+        """All runs in one CSV with a `run` column; optionally only the rows on
+        a coarser time grid (every `sample_every` seconds)."""
+        path = Path(path)
+        first = next(iter(self.runs.values()))
+        names = list(first.names)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["run"] + names)
+            for label, res in self.runs.items():
+                rows = sample_rows(res, sample_every) if sample_every else np.arange(len(res))
+                for i in rows:
+                    w.writerow([label] + [repr(float(res.data[n][i])) for n in names])
+        return path
+
+
+def sample_rows(res: Result, every: float) -> np.ndarray:
+    """Indices of the rows nearest to t0, t0 + every, ... (the run's grid holds them)."""
+    t = res["time"]
+    targets = np.arange(t[0], t[-1] + 0.5 * every, every)
+    idx = np.clip(np.searchsorted(t, targets - 1e-9 * every), 0, len(t) - 1)
+    return np.unique(idx)
+
+
+# -- profiles of the seed's tests --------------------------------------------
+
+
+def ramp_hold_motion(speed: float, x_start: float = 14 * MM, x_peak: float = 36 * MM,
+                     x_back: float = 29 * MM, hold: float = 30.0, back_speed: float = 1 * MM) -> MotionProfile:
+    """Ramp-hold validation test (seed Fig. 14): up at `speed`, hold, back at 1 mm/s, hold."""
+    return MotionProfile(x_start).ramp(x_peak, speed).hold(hold).ramp(x_back, back_speed).hold(hold)
+
+
+def work_cycle_profiles(v_max: float = 0.8 * MM, voltage: float = 4000.0, x_min: float = 14 * MM,
+                        x_max: float = 36 * MM, accel_time: float = 0.5) -> tuple[MotionProfile, VoltageProfile, float]:
+    """Work cycle (seed Fig. 16): voltage stepped on at t = 0, opening with a
+    trapezoidal velocity of peak v_max (accelerating over accel_time), voltage
+    removed at the longest length and closing at 0 V.  Returns the profiles and
+    the time the opening ends."""
+    accel = v_max / accel_time
+    motion = MotionProfile(x_min).move(x_max, v_max, accel)
+    t_open = motion.end_time
+    motion.move(x_min, v_max, accel)
+    volts = VoltageProfile(0.0).set(0.0, voltage).set(t_open, 0.0)
+    return motion, volts, t_open
+
+
+# -- analysis helpers ----------------------------------------------------------
+
+
+def phase(res: Result, t_from: float, t_to: float) -> np.ndarray:
+    t = res["time"]
+    return (t > t_from) & (t <= t_to + 1e-12)
+
+
+def band_over(x: np.ndarray, f: np.ndarray, x_lo: float, x_hi: float) -> tuple[float, float, float]:
+    """(mean, min, max) of f where x_lo <= x <= x_hi."""
+    sel = (x >= x_lo - 1e-12) & (x <= x_hi + 1e-12)
+    if not np.any(sel):
+        raise ValueError(f"no samples between x = {x_lo} and {x_hi} m")
+    return float(np.mean(f[sel])), float(np.min(f[sel])), float(np.max(f[sel]))
+
+
+def widest_range_within(x: np.ndarray, f: np.ndarray, band: float) -> tuple[float, float]:
+    """Widest x-interval (x monotonic) over which max(f) - min(f) <= band."""
+    order = np.argsort(x)
+    xs, fs = x[order], f[order]
+    best = (float(xs[0]), float(xs[0]))
+    j = 0
+    from collections import deque
+
+    hi: deque[int] = deque()
+    lo: deque[int] = deque()
+    for i in range(len(xs)):
+        while hi and fs[hi[-1]] <= fs[i]:
+            hi.pop()
+        hi.append(i)
+        while lo and fs[lo[-1]] >= fs[i]:
+            lo.pop()
+        lo.append(i)
+        while fs[hi[0]] - fs[lo[0]] > band:
+            j += 1
+            if hi[0] < j:
+                hi.popleft()
+            if lo[0] < j:
+                lo.popleft()
+        if xs[i] - xs[j] > best[1] - best[0]:
+            best = (float(xs[j]), float(xs[i]))
+    return best
+
+
+def delta_force(x_open: np.ndarray, f_open: np.ndarray, x_close: np.ndarray, f_close: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """Delta F_f(x) = closing (OFF) force minus opening (ON) force at the same x."""
+    o, c = np.argsort(x_open), np.argsort(x_close)
+
+    def at(x: np.ndarray) -> np.ndarray:
+        return np.interp(x, x_close[c], f_close[c]) - np.interp(x, x_open[o], f_open[o])
+
+    return at
+
+
+def fit_exponential_time_constant(t: np.ndarray, y: np.ndarray) -> float:
+    """Time constant of y(t) ~ y_inf + A exp(-t/tau), from the 1/e crossing of
+    the normalised transient (robust and model-free)."""
+    y_inf, y0 = y[-1], y[0]
+    if y0 == y_inf:
+        return float("nan")
+    r = (y - y_inf) / (y0 - y_inf)
+    k = int(np.argmax(r <= math.exp(-1.0)))
+    if k == 0:
+        return float("nan")
+    # linear interpolation of the crossing
+    t1, t2, r1, r2 = t[k - 1], t[k], r[k - 1], r[k]
+    return float(t1 + (math.exp(-1.0) - r1) * (t2 - t1) / (r2 - r1) - t[0])
+
+
+# -- the scenarios ---------------------------------------------------------------
+
+
+def ramp_hold(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.1, 0.5, 1.0, 5.0, 10.0),
+              voltage: float = 4000.0, dt: float = 0.05, progress: bool = False) -> ScenarioOutput:
+    """Film specimen alone (frame disabled): the ramp-hold test at each speed,
+    at 0 V and at `voltage` (applied before the motion starts)."""
+    saved = act.params.get("frame.enabled")
+    act.set_params({"frame.enabled": False})
+    runs: dict[str, Result] = {}
+    summary: dict[str, Any] = {"voltage_V": voltage, "speeds_mm_s": list(speeds_mm_s), "runs": {}}
+    try:
+        for s in speeds_mm_s:
+            motion = ramp_hold_motion(s * MM)
+            step = min(dt, 0.05 * MM / (s * MM))  # at least one sample per 0.05 mm of ramp
+            r0 = act.run(motion, VoltageProfile(0.0), dt=step, progress=progress)
+            r1 = act.run(motion, VoltageProfile(voltage), dt=step, progress=progress)
+            runs[f"{s:g}mm/s_0V"], runs[f"{s:g}mm/s_{voltage:g}V"] = r0, r1
+            i_peak = int(np.argmax(r0["F_ve"]))
+            t_ramp_end = (36 - 14) / s
+            i_hold_end = int(np.searchsorted(r0["time"], t_ramp_end + 30.0 - 1e-9))
+            maxwell = r1["F_f"] - r0["F_f"]
+            summary["runs"][f"{s:g}"] = {
+                "peak_F_ve_0V_N": float(r0["F_ve"][i_peak]),
+                "F_ve_end_of_hold_0V_N": float(r0["F_ve"][i_hold_end]),
+                "relaxation_in_hold_percent": float(100 * (1 - r0["F_ve"][i_hold_end] / r0["F_ve"][i_peak])),
+                "final_F_ve_0V_N": float(r0["F_ve"][-1]),
+                "maxwell_at_36mm_N": float(maxwell[i_hold_end]),
+                "maxwell_vs_eq7_max_abs_N": float(np.max(np.abs(maxwell - r1["F_em"]))),
+            }
+    finally:
+        if saved is None:
+            act.params.pop("frame.enabled", None)
+        else:
+            act.params["frame.enabled"] = saved
+    return ScenarioOutput("ramp-hold", runs, summary)
+
+
+def work_cycle(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.4, 0.8, 2.0, 5.0, 10.0),
+               voltage: float = 4000.0, x_range_mm: tuple[float, float] = (19.0, 33.0), dt: float = 0.01,
+               progress: bool = False) -> ScenarioOutput:
+    """Opening under voltage, closing at 0 V, at several peak speeds (Fig. 17);
+    Delta F_f (closing OFF minus opening ON force at the same x) against speed."""
+    runs: dict[str, Result] = {}
+    summary: dict[str, Any] = {"voltage_V": voltage, "x_range_mm": list(x_range_mm), "runs": {}}
+    lo, hi = x_range_mm[0] * MM, x_range_mm[1] * MM
+    for s in speeds_mm_s:
+        motion, volts, t_open = work_cycle_profiles(s * MM, voltage)
+        step = min(dt, 0.05 * MM / (s * MM))  # at least one sample per 0.05 mm
+        res = act.run(motion, volts, dt=step, progress=progress)
+        res.meta["t_open"] = t_open
+        runs[f"{s:g}mm/s"] = res
+        op, cl = phase(res, 0.0, t_open), phase(res, t_open, res["time"][-1])
+        dF = delta_force(res["x"][op], res["F_f"][op], res["x"][cl], res["F_f"][cl])
+        xs = np.linspace(lo, hi, 57)
+        d = dF(xs)
+        summary["runs"][f"{s:g}"] = {
+            "delta_F_f_mean_N": float(np.mean(d)),
+            "delta_F_f_at_25mm_N": float(dF(np.array([25 * MM]))[0]),
+            "delta_F_f_min_N": float(np.min(d)),
+            "F_f_on_mean_N": band_over(res["x"][op], res["F_f"][op], lo, hi)[0],
+            "F_f_off_mean_N": band_over(res["x"][cl], res["F_f"][cl], lo, hi)[0],
+        }
+    return ScenarioOutput("work-cycle", runs, summary)
+
+
+def thrust(act: Actuator, v_max_mm_s: float = 0.8, voltage: float = 4000.0,
+           x_range_mm: tuple[float, float] = (19.0, 33.0), band_N: float | None = None, dt: float = 0.01,
+           progress: bool = False) -> ScenarioOutput:
+    """F_f and the available thrust F_a against x with the frame (Fig. 18): the
+    thrust's mean and band over the range in each state, and the widest range
+    over which the ON-state thrust stays within `band_N` (default: the band
+    over x_range)."""
+    motion, volts, t_open = work_cycle_profiles(v_max_mm_s * MM, voltage)
+    res = act.run(motion, volts, dt=dt, progress=progress)
+    res.meta["t_open"] = t_open
+    lo, hi = x_range_mm[0] * MM, x_range_mm[1] * MM
+    op, cl = phase(res, 0.0, t_open), phase(res, t_open, res["time"][-1])
+    on_mean, on_min, on_max = band_over(res["x"][op], res["F_a"][op], lo, hi)
+    off_mean, off_min, off_max = band_over(res["x"][cl], res["F_a"][cl], lo, hi)
+    band = band_N if band_N is not None else on_max - on_min
+    w_lo, w_hi = widest_range_within(res["x"][op], res["F_a"][op], band)
+    summary = {
+        "voltage_V": voltage,
+        "v_max_mm_s": v_max_mm_s,
+        "x_range_mm": list(x_range_mm),
+        "on_thrust_mean_N": on_mean,
+        "on_thrust_min_N": on_min,
+        "on_thrust_max_N": on_max,
+        "on_thrust_band_N": on_max - on_min,
+        "on_thrust_band_percent": 100 * (on_max - on_min) / abs(on_mean),
+        "off_thrust_mean_N": off_mean,
+        "off_thrust_band_N": off_max - off_min,
+        "band_N": band,
+        "range_within_band_mm": [1e3 * w_lo, 1e3 * w_hi],
+    }
+    return ScenarioOutput("thrust", {"thrust": res}, summary)
+
+
+def step_response(act: Actuator, voltage: float = 4000.0, x_hold_mm: float = 25.0,
+                  x_step_mm: tuple[float, float] = (20.0, 30.0)) -> ScenarioOutput:
+    """Fast changes of voltage and of position (the seed's abstract): a voltage
+    step on and off at fixed x, and a position jump with the voltage on.  The
+    time constants of the transients are measured from the runs and printed
+    beside the model's own (R_E C_DE and 1/nu_i)."""
+    runs: dict[str, Result] = {}
+    # voltage step: 0 -> V at t = 1 ms, V -> 0 at t = 6 ms, fine grid
+    motion = MotionProfile(x_hold_mm * MM).hold(0.011)
+    volts = VoltageProfile(0.0).set(0.001, voltage).set(0.006, 0.0)
+    rv = act.run(motion, volts, dt=2e-6)
+    runs["voltage-step"] = rv
+    on = phase(rv, 0.001 - 1e-12, 0.006)
+    t_on = rv["time"][on]
+    tau_q = fit_exponential_time_constant(t_on, rv["q"][on])
+    i_peak = float(np.max(rv["i_B"]))
+    R_E = float(act.parameter_value("elec.R_E"))
+    R_L = float(act.parameter_value("elec.R_L"))
+    C = float(rv["C_DE"][0])
+    tau_model = C * R_E * R_L / (R_E + R_L)
+    # position jump with the voltage on: x_step[0] -> x_step[1] at t = 1 s
+    motion2 = MotionProfile(x_step_mm[0] * MM).hold(1.0).step(x_step_mm[1] * MM).hold(60.0)
+    rp = act.run(motion2, VoltageProfile(voltage), dt=0.01)
+    runs["position-step"] = rp
+    after = rp["time"] > 1.0 - 1e-12
+    tau_f = fit_exponential_time_constant(rp["time"][after], rp["F_ve"][after])
+    i_jump = float(np.max(np.abs(rp["i_B"][after])))
+    nu1, nu2 = float(act.parameter_value("prony.nu1")), float(act.parameter_value("prony.nu2"))
+    summary = {
+        "voltage_V": voltage,
+        "charge_time_constant_measured_s": tau_q,
+        "charge_time_constant_model_s": tau_model,
+        "current_peak_A": i_peak,
+        "current_peak_model_A": voltage / R_E,
+        "force_step_N": float(rp["F_ve"][after][0] - rp["F_ve"][~after][-1]),
+        "force_relaxation_1_over_e_time_s": tau_f,
+        "prony_time_constants_s": [1 / nu1, 1 / nu2],
+        "current_after_position_jump_A": i_jump,
+    }
+    return ScenarioOutput("step-response", runs, summary)
+
+
+SCENARIOS: dict[str, Callable[..., ScenarioOutput]] = {
+    "ramp-hold": ramp_hold,
+    "work-cycle": work_cycle,
+    "thrust": thrust,
+    "step-response": step_response,
+}
