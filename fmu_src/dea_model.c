@@ -148,62 +148,83 @@ static double elastic_stress(const DeaModel *m, double x)
 
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES])
 {
+    /* the electrical steady state is a zero charge deficit */
     for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
-    y[ST_Q] = film_steady_charge(&m->circ, film_capacitance(&m->geom, in->x), in->V_B);
     if (m->relaxed_at_start) qlv_relaxed_history(&m->prony, elastic_stress(m, in->x), &y[ST_H1]);
+}
+
+double dea_charge(const DeaModel *m, const double y[DEA_NSTATES], const DeaChargeRef *ref)
+{
+    return film_charge_from_deficit(&m->circ, y[ST_U], film_capacitance(&m->geom, ref->x), ref->V_B);
+}
+
+void dea_rebase_charge(const DeaModel *m, double y[DEA_NSTATES], const DeaChargeRef *from,
+                       const DeaChargeRef *to)
+{
+    if (from->x == to->x && from->V_B == to->V_B) return;
+    const double q = dea_charge(m, y, from);
+    y[ST_U] = q - film_divider(&m->circ) * film_capacitance(&m->geom, to->x) * to->V_B;
+}
+
+/* Electrical quantities on the trajectory at one instant. */
+typedef struct {
+    double x, v, C, q, V_DE, i_B;
+} Electrical;
+
+static Electrical electrical_at(const DeaModel *m, const DeaTrajectory *tr, double t, double u)
+{
+    Electrical e;
+    e.x = dea_trajectory_position(tr, t);
+    e.v = dea_trajectory_velocity(tr, t);
+    e.C = film_capacitance(&m->geom, e.x);
+    e.q = film_charge_from_deficit(&m->circ, u, e.C, tr->V_B);
+    e.V_DE = e.q / e.C;
+    e.i_B = film_deficit_current(&m->circ, e.C, tr->V_B, u, e.C, tr->V_B);
+    return e;
 }
 
 void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
              double ydot[DEA_NSTATES])
 {
-    const double x = dea_trajectory_position(tr, t);
-    const double v = dea_trajectory_velocity(tr, t);
-    const double C = film_capacitance(&m->geom, x);
-    const double q = y[ST_Q];
-    const double V_DE = q / C;
-    const double i_B = film_source_current(&m->circ, tr->V_B, V_DE);
-
-    ydot[ST_Q] = film_charge_rate(&m->circ, C, q, tr->V_B);
-    qlv_history_rates(&m->prony, elastic_stress(m, x), &y[ST_H1], &ydot[ST_H1]);
-    ydot[ST_EB] = tr->V_B * i_B;
-    ydot[ST_ERE] = m->circ.R_E * i_B * i_B;
-    ydot[ST_ERL] = V_DE * V_DE / m->circ.R_L;
-    ydot[ST_WEM] = -film_maxwell_force(&m->geom, q, x) * v;
+    const Electrical e = electrical_at(m, tr, t, y[ST_U]);
+    const double dC_dt = film_capacitance_dx(&m->geom, e.x) * e.v;
+    ydot[ST_U] = film_deficit_rate(&m->circ, e.C, dC_dt, y[ST_U], tr->V_B);
+    qlv_history_rates(&m->prony, elastic_stress(m, e.x), &y[ST_H1], &ydot[ST_H1]);
+    ydot[ST_EB] = tr->V_B * e.i_B;
+    ydot[ST_ERE] = m->circ.R_E * e.i_B * e.i_B;
+    ydot[ST_ERL] = e.V_DE * e.V_DE / m->circ.R_L;
+    ydot[ST_WEM] = -film_maxwell_force(&m->geom, e.q, e.x) * e.v;
 }
 
 void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
                   double J[DEA_NSTATES][DEA_NSTATES])
 {
-    const double x = dea_trajectory_position(tr, t);
-    const double v = dea_trajectory_velocity(tr, t);
-    const double C = film_capacitance(&m->geom, x);
-    const double q = y[ST_Q];
-    const double V_DE = q / C;
-    const double i_B = film_source_current(&m->circ, tr->V_B, V_DE);
-    const double di_dq = -1.0 / (C * m->circ.R_E);
+    const Electrical e = electrical_at(m, tr, t, y[ST_U]);
+    const double di_du = -1.0 / (e.C * m->circ.R_E); /* and dq/du = 1 */
 
     for (int i = 0; i < DEA_NSTATES; ++i)
         for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
-    J[ST_Q][ST_Q] = film_charge_rate_dq(&m->circ, C);
+    J[ST_U][ST_U] = film_charge_rate_dq(&m->circ, e.C);
     J[ST_H1][ST_H1] = -m->prony.nu[0];
     J[ST_H2][ST_H2] = -m->prony.nu[1];
-    J[ST_EB][ST_Q] = tr->V_B * di_dq;
-    J[ST_ERE][ST_Q] = 2.0 * m->circ.R_E * i_B * di_dq;
-    J[ST_ERL][ST_Q] = 2.0 * V_DE / (C * m->circ.R_L);
+    J[ST_EB][ST_U] = tr->V_B * di_du;
+    J[ST_ERE][ST_U] = 2.0 * m->circ.R_E * e.i_B * di_du;
+    J[ST_ERL][ST_U] = 2.0 * e.V_DE / (e.C * m->circ.R_L);
     /* F_em is quadratic in q: dF_em/dq = 2 F_em(q = 1) q */
-    J[ST_WEM][ST_Q] = -2.0 * film_maxwell_force(&m->geom, 1.0, x) * q * v;
+    J[ST_WEM][ST_U] = -2.0 * film_maxwell_force(&m->geom, 1.0, e.x) * e.q * e.v;
 }
 
 void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
-                 DeaOutputs *o)
+                 const DeaChargeRef *ref, DeaOutputs *o)
 {
     const double lambda = film_stretch(&m->geom, x);
+    const double C_ref = film_capacitance(&m->geom, ref->x);
     o->lambda = lambda;
     o->z = film_thickness(&m->geom, x);
     o->C_DE = film_capacitance(&m->geom, x);
-    o->q = y[ST_Q];
+    o->q = film_charge_from_deficit(&m->circ, y[ST_U], C_ref, ref->V_B);
     o->V_DE = o->q / o->C_DE;
-    o->i_B = film_source_current(&m->circ, V_B, o->V_DE);
+    o->i_B = film_deficit_current(&m->circ, o->C_DE, V_B, y[ST_U], C_ref, ref->V_B);
     o->E_field = o->V_DE / o->z;
     o->P_B = V_B * o->i_B;
     o->W_es = film_electrostatic_energy(o->C_DE, o->q);
@@ -234,11 +255,15 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
                       double scale[DEA_NSTATES])
 {
     /* charge: the film's capacitance at the current length times the larger
-     * of the source and film voltages (at least 1 V), so that the tolerance
-     * follows C_DE from 0.1 nF to 1 uF */
+     * of the source voltage and 1 V, so that the tolerance follows C_DE from
+     * 0.1 nF to 1 uF.  While the film moves, the deficit is smaller than the
+     * charge by about 2 tau_RC v / x (eq. 4): tau_RC over the time a stroke
+     * takes, 100 s at the slowest.  That is its natural size, so that the
+     * source current it carries is resolved to the relative tolerance. */
     const double C = film_capacitance(&m->geom, in->x);
-    const double V = fmax(1.0, fmax(fabs(in->V_B), fabs(y[ST_Q]) / C));
-    scale[ST_Q] = C * V;
+    const double V = fmax(1.0, fabs(in->V_B));
+    const double tau_rc = C * m->circ.R_E * film_divider(&m->circ);
+    scale[ST_U] = C * V * fmin(1.0, tau_rc / 100.0); /* large deficits: rtol covers them */
     /* history stresses: the elastic stress at the current stretch, or the
      * moduli, whichever is larger, so that kPa and MPa films are alike */
     const double s = fmax(fabs(elastic_stress(m, in->x)),

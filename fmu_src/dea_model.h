@@ -3,7 +3,8 @@
  *
  * The platform position x(t) is imposed from outside, so the frame and the
  * platform inertia are algebraic: they add to the thrust but carry no state.
- * The states are the electrode charge, the two Prony history stresses and
+ * The states are the electrode charge (as its deficit from the quasi-static
+ * charge, see film_electrical.h), the two Prony history stresses and
  * four energy integrals that make the energy balance exact to the solver's
  * tolerance.  Pure functions over plain structs. */
 #ifndef DEA_MODEL_H
@@ -54,7 +55,7 @@ typedef struct {
 } DeaOutputs;
 
 enum {
-    ST_Q,   /* electrode charge (C), eq. (4) */
+    ST_U,   /* charge deficit u = q - k C_DE V_B relative to DeaChargeRef (C), eq. (4) */
     ST_H1,  /* Prony history stress of branch 1 (Pa) */
     ST_H2,  /* Prony history stress of branch 2 (Pa) */
     ST_EB,  /* energy delivered by the source, int V_B i_B dt (J) */
@@ -77,6 +78,13 @@ typedef struct {
     double g;
     double E_breakdown;
 } DeaModel;
+
+/* The configuration the charge deficit refers to: q = u + k C(x) V_B.
+ * During a step it is the trajectory itself; between steps it is where the
+ * last step ended. */
+typedef struct {
+    double x, V_B;
+} DeaChargeRef;
 
 /* The position imposed within one communication step, from its start t0:
  * x(t) = x0 + v0 tau + a0 tau^2 / 2 with tau = t - t0; V_B held. */
@@ -122,9 +130,16 @@ void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double 
 /* Analytic Jacobian d ydot / d y, row-major J[i][j] = d ydot_i / d y_j. */
 void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
                   double J[DEA_NSTATES][DEA_NSTATES]);
-/* All outputs at position x, acceleration a and voltage V_B. */
+/* All outputs at position x, acceleration a and voltage V_B, with the
+ * charge deficit in y referring to ref. */
 void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
-                 DeaOutputs *out);
+                 const DeaChargeRef *ref, DeaOutputs *out);
+/* Charge on the electrodes from the state. */
+double dea_charge(const DeaModel *m, const double y[DEA_NSTATES], const DeaChargeRef *ref);
+/* Re-expresses the charge deficit relative to a new configuration, keeping
+ * the charge (a jump of x or V_B does not move charge instantly). */
+void dea_rebase_charge(const DeaModel *m, double y[DEA_NSTATES], const DeaChargeRef *from,
+                       const DeaChargeRef *to);
 /* A natural magnitude of each state at the inputs, for absolute tolerances. */
 void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA_NSTATES],
                       double scale[DEA_NSTATES]);

@@ -53,3 +53,26 @@ double film_maxwell_force(const FilmGeometry *g, double q, double x)
 }
 
 double film_electrostatic_energy(double C, double q) { return 0.5 * q * q / C; }
+
+double film_divider(const FilmCircuit *c) { return c->R_L / (c->R_E + c->R_L); }
+
+double film_divider_complement(const FilmCircuit *c) { return c->R_E / (c->R_E + c->R_L); }
+
+double film_charge_from_deficit(const FilmCircuit *c, double u, double C_ref, double V_ref)
+{
+    return u + film_divider(c) * C_ref * V_ref;
+}
+
+double film_deficit_rate(const FilmCircuit *c, double C, double dC_dt, double u, double V_B)
+{
+    return -u / C * (1.0 / c->R_E + 1.0 / c->R_L) - film_divider(c) * V_B * dC_dt;
+}
+
+double film_deficit_current(const FilmCircuit *c, double C, double V_B, double u, double C_ref,
+                            double V_ref)
+{
+    /* V_DE = u/C + (1 - kappa) V_ref C_ref / C with kappa = 1 - k; grouping
+     * V_B - V_ref C_ref / C first makes it vanish exactly at the reference */
+    const double r = V_ref * (C_ref / C);
+    return ((V_B - r) + film_divider_complement(c) * r - u / C) / c->R_E;
+}

@@ -36,6 +36,24 @@ double film_charge_rate(const FilmCircuit *c, double C, double q, double V_B);
 double film_charge_rate_dq(const FilmCircuit *c, double C);
 /* Steady-state charge of eq. (4) at fixed x: q = C V_B R_L / (R_E + R_L). */
 double film_steady_charge(const FilmCircuit *c, double C, double V_B);
+/* Charge-deficit form of eq. (4).  The charge sits within a hair of its
+ * quasi-static value q_ss = k C(x) V_B, k = R_L / (R_E + R_L); the source
+ * current is proportional to the hair.  Carrying the deficit u = q - q_ss as
+ * the state, instead of q, keeps the current accurate to the solver's
+ * relative tolerance (with q itself, i_B is the difference of two numbers
+ * a million times larger).  Substituting q = u + k C V_B into eq. (4):
+ *   du/dt = -u / C (1/R_E + 1/R_L) - k V_B dC/dt.                          */
+double film_divider(const FilmCircuit *c);            /* k = R_L / (R_E + R_L) */
+double film_divider_complement(const FilmCircuit *c); /* 1 - k = R_E / (R_E + R_L), without cancellation */
+/* Charge from the deficit u relative to the configuration (C_ref, V_ref). */
+double film_charge_from_deficit(const FilmCircuit *c, double u, double C_ref, double V_ref);
+/* du/dt at capacitance C changing at dC_dt, source V_B. */
+double film_deficit_rate(const FilmCircuit *c, double C, double dC_dt, double u, double V_B);
+/* Source current (V_B - V_DE) / R_E with V_DE = q / C, q from the deficit u
+ * relative to (C_ref, V_ref); exact cancellation when C = C_ref, V_B = V_ref. */
+double film_deficit_current(const FilmCircuit *c, double C, double V_B, double u, double C_ref,
+                            double V_ref);
+
 /* Source current i_B = (V_B - V_DE) / R_E. */
 double film_source_current(const FilmCircuit *c, double V_B, double V_DE);
 /* Maxwell force F_em = -x' z' q^2 / (eps lambda_p y_p x^3), eq. (7); negative. */

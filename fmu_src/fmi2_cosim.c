@@ -80,6 +80,7 @@ typedef struct {
     DeaInputs inputs;
     DeaOutputs outputs;
     double y[DEA_NSTATES];
+    DeaChargeRef charge_ref; /* the configuration the charge deficit in y refers to */
     double time;
     double start_time, stop_time, rtol;
     int stop_time_defined;
@@ -281,11 +282,13 @@ static fmi2Status update_outputs(Instance *c, const char *fn)
     }
     double y0[DEA_NSTATES];
     const double *y = c->s.y;
+    DeaChargeRef ref = c->s.charge_ref;
     if (c->s.mode & (M_INSTANTIATED | M_INIT)) {
         dea_initial_state(&c->model, &at, y0);
         y = y0;
+        ref = (DeaChargeRef){at.x, at.V_B};
     }
-    dea_outputs(&c->model, at.x, at.a, at.V_B, y, &c->s.outputs);
+    dea_outputs(&c->model, at.x, at.a, at.V_B, y, &ref, &c->s.outputs);
     c->s.outputs_dirty = 0;
     return fmi2OK;
 }
@@ -441,6 +444,7 @@ FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component component)
         return fmi2Error;
     }
     dea_initial_state(&c->model, &c->s.inputs, c->s.y);
+    c->s.charge_ref = (DeaChargeRef){c->s.inputs.x, c->s.inputs.V_B};
     c->s.time = c->s.last_successful_time = c->s.start_time;
     c->s.tau_out = 0.0;
     c->s.restart_pending = 1;
@@ -642,18 +646,22 @@ FMI2_Export fmi2Status fmi2SetString(fmi2Component component, const fmi2ValueRef
 /* ---- co-simulation step ---------------------------------------------- */
 
 /* Whether the new step's inputs continue the last step's trajectory, so that
- * the solver's history stays valid (no restart). */
-static int continues_last_step(const DynState *s, const DeaTrajectory *tr)
+ * the solver's history stays valid (no restart).  A mismatch at rounding
+ * level is no discontinuity: the caller's profile and the polynomial round
+ * differently; the step then starts exactly where the last one ended. */
+static int continue_last_step(const DynState *s, DeaTrajectory *tr)
 {
     const DeaTrajectory *p = &s->last_traj;
     const double t_end = p->t0 + s->last_h;
     const double x_end = dea_trajectory_position(p, t_end);
     const double v_end = dea_trajectory_velocity(p, t_end);
-    /* a mismatch at rounding level is no discontinuity: the caller's profile
-     * and the polynomial above round differently */
     const double x_tol = 1e-10 * fabs(x_end);
     const double v_tol = 1e-8 * fmax(fabs(v_end), fabs(tr->v0)) + 1e-15;
-    return tr->V_B == p->V_B && fabs(tr->x0 - x_end) <= x_tol && fabs(tr->v0 - v_end) <= v_tol;
+    if (!(tr->V_B == p->V_B && fabs(tr->x0 - x_end) <= x_tol && fabs(tr->v0 - v_end) <= v_tol))
+        return 0;
+    tr->x0 = x_end;
+    tr->v0 = v_end;
+    return 1;
 }
 
 FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoint,
@@ -696,7 +704,12 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Discard;
     }
 
-    if (s->restart_pending || !continues_last_step(s, &tr)) {
+    const int continuous = !s->restart_pending && continue_last_step(s, &tr);
+    if (!continuous) {
+        /* q is continuous across a jump of x or V_B: re-express the deficit */
+        const DeaChargeRef start = {tr.x0, tr.V_B};
+        dea_rebase_charge(&c->model, s->y, &s->charge_ref, &start);
+        s->charge_ref = start;
         double scale[DEA_NSTATES];
         dea_state_scales(&c->model, &s->inputs, s->y, scale);
         const SolverLimits lim = solver_limits(&s->params);
@@ -719,6 +732,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Discard;
     }
     memcpy(s->y, y, sizeof y);
+    s->charge_ref = (DeaChargeRef){dea_trajectory_position(&tr, t_end), tr.V_B};
     s->time = t_end;
     s->last_successful_time = t_end;
     s->last_traj = tr;

@@ -216,7 +216,10 @@ class Actuator:
         self._call("setupExperiment", tolerance or self.tolerance, float(grid[0]))
         self._apply_params()
         self._call("enterInitializationMode")
-        x, v, a = motion.state(float(grid[0]))
+        # before t0 the platform rests at the profile's start and the source
+        # gives its initial level: the first step then applies state(t0), so a
+        # jump or a voltage switch at t0 is a real step
+        x, v, a = motion.x_start, 0.0, 0.0
         in_vr = (ctypes.c_uint * 4)(*(self.variables[n].vr for n in INPUTS))
         in_val = (ctypes.c_double * 4)(voltage.initial, x, v, a)
         self._call("fmi2SetReal", self._slave.component, in_vr, 4, in_val)

@@ -250,12 +250,21 @@ def communication_grid(t_start: float, t_end: float, dt: float, breakpoints: Ite
         raise ValueError(f"t_end = {t_end} s must be after t_start = {t_start} s")
     n = int(math.floor((t_end - t_start) / dt + 1e-9))
     grid = t_start + dt * np.arange(n + 1)
-    extra = [b for b in breakpoints if t_start < b < t_end]
-    grid = np.union1d(grid, np.asarray(extra + [t_end], float))
-    # merge points closer than a tiny fraction of dt (rounding of the same instant)
-    keep = np.concatenate(([True], np.diff(grid) > 1e-9 * dt))
-    grid = grid[keep]
-    grid[-1] = t_end
+    # breakpoints win over regular points that are the same instant up to
+    # rounding, so that a switch is never a hair after the step that should
+    # start with it
+    snap = 1e-9 * dt
+    for b in sorted(set(breakpoints) | {t_end}):
+        if not (t_start < b <= t_end):
+            continue
+        i = int(np.searchsorted(grid, b))
+        near = [j for j in (i - 1, i) if 0 <= j < len(grid) and abs(grid[j] - b) <= snap]
+        if near:
+            if near[0] > 0:
+                grid[near[0]] = b
+        else:
+            grid = np.insert(grid, i, b)
+    grid = grid[grid <= t_end]
     return grid
 
 

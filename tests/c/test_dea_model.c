@@ -66,11 +66,32 @@ int main(void)
     dea_initial_state(&m, &in, y);
     DeaTrajectory tr = {0.0, in.x, 0.0, 0.0, in.V_B};
     dea_rhs(&m, &tr, 0.0, y, ydot);
-    CHECK_CLOSE(ydot[ST_Q], 0.0, 0.0, 1e-12 * y[ST_Q] / (m.circ.R_E * film_capacitance(&m.geom, in.x)));
+    CHECK(y[ST_U] == 0.0); /* steady state: no charge deficit */
+    CHECK(ydot[ST_U] == 0.0);
     CHECK_CLOSE(ydot[ST_H1], 0.0, 0.0, 1e-9);
     CHECK_CLOSE(ydot[ST_H2], 0.0, 0.0, 1e-9);
     DeaOutputs o;
-    dea_outputs(&m, in.x, 0.0, in.V_B, y, &o);
+    const DeaChargeRef ref = {in.x, in.V_B};
+    dea_outputs(&m, in.x, 0.0, in.V_B, y, &ref, &o);
+    CHECK_CLOSE(o.q, film_capacitance(&m.geom, in.x) * 4000.0 * m.circ.R_L / (m.circ.R_E + m.circ.R_L), 1e-15, 0.0);
+    CHECK_CLOSE(o.i_B, 4000.0 / (m.circ.R_E + m.circ.R_L), 1e-12, 0.0); /* leakage current */
+
+    /* rebasing keeps the charge across a jump of x and V_B */
+    double yr[DEA_NSTATES];
+    memcpy(yr, y, sizeof y);
+    const DeaChargeRef to = {0.03, 1000.0};
+    dea_rebase_charge(&m, yr, &ref, &to);
+    CHECK_CLOSE(dea_charge(&m, yr, &to), dea_charge(&m, y, &ref), 1e-15, 0.0);
+
+    /* the deficit RHS is eq. (4) for q = u + k C V_B on a moving trajectory */
+    DeaTrajectory moving = {0.0, 0.02, 0.002, 0.0, 3000.0};
+    double yu[DEA_NSTATES] = {1e-9, 0, 0, 0, 0, 0, 0}, fu[DEA_NSTATES];
+    dea_rhs(&m, &moving, 0.5, yu, fu);
+    const double xt = dea_trajectory_position(&moving, 0.5), Ct = film_capacitance(&m.geom, xt);
+    const double qt = yu[ST_U] + film_divider(&m.circ) * Ct * 3000.0;
+    const double dq_eq4 = film_charge_rate(&m.circ, Ct, qt, 3000.0);
+    const double dq_deficit = fu[ST_U] + film_divider(&m.circ) * 3000.0 * film_capacitance_dx(&m.geom, xt) * 0.002;
+    CHECK_CLOSE(dq_deficit, dq_eq4, 1e-9, 0.0);
     CHECK_CLOSE(o.F_f, o.F_ve + o.F_em, 1e-15, 0.0);
     CHECK_CLOSE(o.F_a, o.F_f + o.F_s, 1e-15, 0.0);
     CHECK_CLOSE(o.V_DE, 4000.0 * m.circ.R_L / (m.circ.R_E + m.circ.R_L), 1e-14, 0.0);
@@ -84,7 +105,7 @@ int main(void)
 
     /* analytic Jacobian against finite differences, on a moving trajectory */
     DeaTrajectory mv = {0.0, 0.02, 0.001, 0.0005, 3000.0};
-    double yy[DEA_NSTATES] = {2e-6, -3e4, -1e4, 1e-3, 1e-4, 1e-8, 1e-5};
+    double yy[DEA_NSTATES] = {2e-9, -3e4, -1e4, 1e-3, 1e-4, 1e-8, 1e-5};
     double J[DEA_NSTATES][DEA_NSTATES];
     dea_jacobian(&m, &mv, 0.3, yy, J);
     for (int j = 0; j < DEA_NSTATES; ++j) {

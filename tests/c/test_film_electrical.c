@@ -36,6 +36,19 @@ int main(void)
     CHECK(film_charge_rate(&CIRC, C, q_ss, 0.0) < 0.0);
     CHECK_CLOSE(film_charge_rate(&CIRC, C, 0.0, 4000.0), 4000.0 / CIRC.R_E, 1e-15, 0.0);
     CHECK_CLOSE(film_charge_rate_dq(&CIRC, C), -(1.0 / CIRC.R_E + 1.0 / CIRC.R_L) / C, 1e-15, 0.0);
+    /* the charge-deficit form is eq. (4) with q = u + k C V_B */
+    const double u = 3e-9, dC_dt = 4e-8, Vb = 4000.0, k = film_divider(&CIRC);
+    const double q_of_u = film_charge_from_deficit(&CIRC, u, C, Vb);
+    CHECK_CLOSE(q_of_u, u + k * C * Vb, 1e-15, 0.0);
+    CHECK_CLOSE(film_deficit_rate(&CIRC, C, dC_dt, u, Vb) + k * Vb * dC_dt,
+                film_charge_rate(&CIRC, C, q_of_u, Vb), 1e-9, 0.0);
+    CHECK_CLOSE(film_deficit_current(&CIRC, C, Vb, u, C, Vb),
+                film_source_current(&CIRC, Vb, q_of_u / C), 1e-6, 0.0);
+    CHECK_CLOSE(film_divider(&CIRC) + film_divider_complement(&CIRC), 1.0, 1e-15, 0.0);
+    /* off the reference configuration it is still (V_B - q/C) / R_E */
+    const double C2 = film_capacitance(&G, 0.02);
+    CHECK_CLOSE(film_deficit_current(&CIRC, C2, 1000.0, u, C, Vb),
+                film_source_current(&CIRC, 1000.0, q_of_u / C2), 1e-12, 0.0);
     /* source current through R_E */
     CHECK_CLOSE(film_source_current(&CIRC, 4000.0, 3000.0), 1000.0 / 1e5, 1e-15, 0.0);
 

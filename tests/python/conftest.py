@@ -1,0 +1,28 @@
+"""Shared fixtures: the built FMU and a raw FMI driver that records the log."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from fmi_driver import RawFMU  # noqa: E402
+
+from deasim.paths import default_fmu_path  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def fmu_path() -> Path:
+    path = default_fmu_path()
+    assert path.exists(), f"{path} is missing: ./build.sh builds it before the tests"
+    return path
+
+
+@pytest.fixture
+def raw(fmu_path: Path):
+    fmu = RawFMU(fmu_path)
+    yield fmu
+    fmu.free()
