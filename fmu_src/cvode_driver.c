@@ -126,7 +126,7 @@ int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[
     sunrealtype t_ret = tr->t0;
     flag = CVode(d->cvode, t_end, d->y, &t_ret, CV_NORMAL);
     if (flag < 0) {
-        snprintf(msg, msg_len, "the solver failed at t = %.17g s (flag %d): %s", (double)t_ret, flag,
+        snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", DEA_NUM((double)t_ret), flag,
                  d->message[0] ? d->message : "no message");
         return -1;
     }

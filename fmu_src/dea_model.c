@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "model_variables.h"
 
@@ -30,6 +31,15 @@ void dea_trajectory_range(const DeaTrajectory *tr, double h, double *x_min, doub
     }
     *x_min = lo;
     *x_max = hi;
+}
+
+const char *dea_num(char *buf, double v)
+{
+    for (int digits = 6; digits <= 17; ++digits) {
+        snprintf(buf, 32, "%.*g", digits, v);
+        if (!isfinite(v) || strtod(buf, NULL) == v) break;
+    }
+    return buf;
 }
 
 int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len)
@@ -62,7 +72,7 @@ int dea_range_check(DeaRange range, const char *name, double value, char *msg, s
         break;
     }
     if (allowed == NULL) return 0;
-    snprintf(msg, msg_len, "%s = %.17g is out of range: allowed range is %s", name, value, allowed);
+    snprintf(msg, msg_len, "%s = %s is out of range: allowed range is %s", name, DEA_NUM(value), allowed);
     return -1;
 }
 
@@ -83,18 +93,18 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
     const double c_sum = p->prony.c1 + p->prony.c2;
     if (c_sum > 1.0) {
         snprintf(msg, msg_len,
-                 "prony.c1 + prony.c2 = %.17g (c1 = %.17g, c2 = %.17g) is out of range: allowed range "
+                 "prony.c1 + prony.c2 = %s (c1 = %s, c2 = %s) is out of range: allowed range "
                  "is [0, 1], so that c0 = 1 - c1 - c2 >= 0 (eq. 14)",
-                 c_sum, p->prony.c1, p->prony.c2);
+                 DEA_NUM(c_sum), DEA_NUM(p->prony.c1), DEA_NUM(p->prony.c2));
         return -1;
     }
     /* eq. (13) is a stable (increasing) elastic response when every term is */
     const double ma1 = p->ogden.mu1 * p->ogden.alpha1, ma2 = p->ogden.mu2 * p->ogden.alpha2;
     if (ma1 < 0.0 || ma2 < 0.0 || !(ma1 + ma2 > 0.0)) {
         snprintf(msg, msg_len,
-                 "ogden.mu1 * ogden.alpha1 = %.17g and ogden.mu2 * ogden.alpha2 = %.17g are out of "
+                 "ogden.mu1 * ogden.alpha1 = %s and ogden.mu2 * ogden.alpha2 = %s are out of "
                  "range: each must be >= 0 and their sum > 0 for a stable elastic response (eq. 13)",
-                 ma1, ma2);
+                 DEA_NUM(ma1), DEA_NUM(ma2));
         return -1;
     }
 
@@ -115,9 +125,10 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         double lo, hi;
         frame_reach(&m->frame, &lo, &hi);
         snprintf(msg, msg_len,
-                 "frame.r_s0 = %.17g m is out of range: links frame.r_c = %.17g m and frame.r_r = "
-                 "%.17g m reach (%.17g, %.17g) m",
-                 p->frame.r_s0, p->frame.r_c, p->frame.r_r, lo, hi);
+                 "frame.r_s0 = %s m is out of range: links frame.r_c = %s m and frame.r_r = "
+                 "%s m reach (%s, %s) m",
+                 DEA_NUM(p->frame.r_s0), DEA_NUM(p->frame.r_c), DEA_NUM(p->frame.r_r), DEA_NUM(lo),
+                 DEA_NUM(hi));
         return -1;
     }
     return 0;
@@ -126,16 +137,16 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
 int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len)
 {
     if (!(isfinite(x) && x > 0.0)) {
-        snprintf(msg, msg_len, "%s = %.17g m is out of range: allowed range is (0, inf)", what, x);
+        snprintf(msg, msg_len, "%s = %s m is out of range: allowed range is (0, inf)", what, DEA_NUM(x));
         return -1;
     }
     if (m->frame_enabled && !frame_reaches(&m->frame, x)) {
         double lo, hi;
         frame_reach(&m->frame, &lo, &hi);
         snprintf(msg, msg_len,
-                 "%s = %.17g m is out of range: the frame (r_c = %.17g m, r_r = %.17g m) reaches "
-                 "(%.17g, %.17g) m",
-                 what, x, m->frame.r_c, m->frame.r_r, lo, hi);
+                 "%s = %s m is out of range: the frame (r_c = %s m, r_r = %s m) reaches "
+                 "(%s, %s) m",
+                 what, DEA_NUM(x), DEA_NUM(m->frame.r_c), DEA_NUM(m->frame.r_r), DEA_NUM(lo), DEA_NUM(hi));
         return -1;
     }
     return 0;

@@ -109,6 +109,13 @@ typedef enum {
     RANGE_BDF_ORDER     /* integer 1 to 5 */
 } DeaRange;
 
+/* Shortest decimal text that reads back as exactly v ("0.005", not
+ * "0.0050000000000000001"), in buf of at least 32 chars; returns buf. */
+const char *dea_num(char *buf, double v);
+/* The same in a temporary buffer that lives until the end of the enclosing
+ * full expression's block: for message arguments. */
+#define DEA_NUM(v) dea_num((char[32]){0}, (v))
+
 /* 0 if value lies in range, else -1 with "name = value is out of range:
  * allowed range is ..." in msg. */
 int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len);

@@ -677,15 +677,15 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Error;
     }
     if (!(fabs(t - s->time) <= 1e-9 * fmax(1.0, fabs(s->time)))) {
-        LOG_ERR(c, "fmi2DoStep: currentCommunicationPoint = %.17g s is not the FMU's time %.17g s "
+        LOG_ERR(c, "fmi2DoStep: currentCommunicationPoint = %s s is not the FMU's time %s s "
                    "(the last communication point)",
-                t, s->time);
+                DEA_NUM(t), DEA_NUM(s->time));
         return fmi2Error;
     }
     const double t_end = s->time + h;
     if (s->stop_time_defined && t_end > s->stop_time + 1e-9 * fmax(1.0, fabs(s->stop_time))) {
-        LOG_DISCARD(c, "fmi2DoStep: the step to t = %.17g s goes past stopTime = %.17g s", t_end,
-                    s->stop_time);
+        LOG_DISCARD(c, "fmi2DoStep: the step to t = %s s goes past stopTime = %s s", DEA_NUM(t_end),
+                    DEA_NUM(s->stop_time));
         s->terminated = 1;
         s->mode = M_STEP_FAILED;
         return fmi2Discard;
@@ -699,7 +699,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
                            sizeof c->msg) != 0 ||
         dea_position_check(&c->model, x_max, "x (largest position within the step)", c->msg,
                            sizeof c->msg) != 0) {
-        LOG_DISCARD(c, "fmi2DoStep at t = %.17g s refused: %s", s->time, c->msg);
+        LOG_DISCARD(c, "fmi2DoStep at t = %s s refused: %s", DEA_NUM(s->time), c->msg);
         s->mode = M_STEP_FAILED;
         return fmi2Discard;
     }
@@ -717,7 +717,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
             LOG_ERR(c, "fmi2DoStep: %s", c->msg);
             return fmi2Error;
         }
-        LOG_EVENT(c, "t = %.17g s: solver restarted (inputs discontinuous or state restored)", s->time);
+        LOG_EVENT(c, "t = %s s: solver restarted (inputs discontinuous or state restored)", DEA_NUM(s->time));
         s->restart_pending = 0;
     }
 
@@ -726,9 +726,9 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         /* the FMU stays exactly at the start of the failed step */
         s->restart_pending = 1;
         s->mode = M_STEP_FAILED;
-        LOG_DISCARD(c, "fmi2DoStep from t = %.17g s with h = %.17g s failed: %s; the FMU stays at "
-                       "t = %.17g s, retry with a smaller step or looser solver limits",
-                    s->time, h, c->msg, s->time);
+        LOG_DISCARD(c, "fmi2DoStep from t = %s s with h = %s s failed: %s; the FMU stays at "
+                       "t = %s s, retry with a smaller step or looser solver limits",
+                    DEA_NUM(s->time), DEA_NUM(h), c->msg, DEA_NUM(s->time));
         return fmi2Discard;
     }
     memcpy(s->y, y, sizeof y);

@@ -43,15 +43,15 @@ int main(void)
     b = p, b.prony.c1 = 0.7;
     CHECK(refused(b, "prony.c1 + prony.c2"));
     b = p, b.prony.c2 = -0.1;
-    CHECK(refused(b, "prony.c2 = -0.10000000000000001"));
+    CHECK(refused(b, "prony.c2 = -0.1"));
     b = p, b.film.lambda_p = 0.9;
-    CHECK(refused(b, "film.lambda_p = 0.90000000000000002 is out of range: allowed range is [1, inf)"));
+    CHECK(refused(b, "film.lambda_p = 0.9 is out of range: allowed range is [1, inf)"));
     b = p, b.prony.nu1 = 0.0;
     CHECK(refused(b, "prony.nu1 = 0"));
     b = p, b.ogden.mu1 = -1.0;
     CHECK(refused(b, "ogden.mu1 * ogden.alpha1"));
     b = p, b.frame.r_s0 = 0.2;
-    CHECK(refused(b, "frame.r_s0 = 0.20000000000000001 m is out of range"));
+    CHECK(refused(b, "frame.r_s0 = 0.2 m is out of range"));
     b = p, b.frame.enabled = 0, b.frame.r_s0 = 0.2;
     CHECK(dea_model_build(&b, &m, msg, sizeof msg) == 0); /* no frame, no reach */
     CHECK(dea_model_build(&p, &m, msg, sizeof msg) == 0);

@@ -1,0 +1,147 @@
+"""The FMU as a file: FMI 2.0 validity, self-containment, exports and the
+model description against the contract (issue 2)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+CONTRACT_INPUTS = {"V_B": "V", "x": "m", "v": "m/s", "a": "m/s2"}
+CONTRACT_OUTPUTS = {"F_a": "N", "F_f": "N", "F_ve": "N", "F_em": "N", "F_s": "N", "q": "C", "V_DE": "V",
+                    "i_B": "A", "C_DE": "F", "lambda": "1", "E_field": "V/m"}
+PARAMETERS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+PARAM_UNITS = {"film.x_ref": "m", "film.y_ref": "m", "film.z_ref": "m", "film.lambda_p": "1", "film.eps_r": "1",
+               "film.m_eq": "kg", "film.E_breakdown": "V/m", "elec.R_E": "Ohm", "elec.R_L": "Ohm",
+               "ogden.mu1": "Pa", "ogden.mu2": "Pa", "ogden.alpha1": "1", "ogden.alpha2": "1",
+               "prony.c1": "1", "prony.c2": "1", "prony.nu1": "1/s", "prony.nu2": "1/s", "frame.r_c": "m",
+               "frame.r_r": "m", "frame.r_s0": "m", "frame.K1": "N.m/rad", "frame.K2": "N.m/rad",
+               "frame.K3": "N.m/rad", "frame.m_s": "kg", "g": "m/s2"}
+
+FMI2_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative fmi2EnterEventMode
+fmi2NewDiscreteStates fmi2EnterContinuousTimeMode fmi2CompletedIntegratorStep fmi2SetTime
+fmi2SetContinuousStates fmi2GetDerivatives fmi2GetEventIndicators fmi2GetContinuousStates
+fmi2GetNominalsOfContinuousStates fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep
+fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus
+fmi2GetStringStatus""".split()
+
+
+@pytest.fixture(scope="module")
+def binary(fmu_path, tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("fmu")
+    with zipfile.ZipFile(fmu_path) as z:
+        z.extractall(d)
+    return d / "binaries" / "linux64" / "ConstantForceDEA.so"
+
+
+@pytest.fixture(scope="module")
+def xml_root(fmu_path) -> ET.Element:
+    with zipfile.ZipFile(fmu_path) as z:
+        return ET.fromstring(z.read("modelDescription.xml"))
+
+
+def test_fmpy_validator_reports_no_problem(fmu_path):
+    assert validate_fmu(str(fmu_path)) == []
+
+
+def test_fmutool_check_is_clean(fmu_path):
+    fmutool = shutil.which("fmutool", path=str(Path(sys.executable).parent))
+    assert fmutool, "fmutool (fmu-manipulation-toolbox) is installed in the venv"
+    out = subprocess.run([fmutool, "-input", str(fmu_path), "-check"], capture_output=True, text=True, timeout=120)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text
+    assert "compliant with FMI-2.0" in text and "No semantic error" in text, text
+    assert "ERROR" not in text, text
+
+
+def test_archive_layout(fmu_path):
+    with zipfile.ZipFile(fmu_path) as z:
+        names = set(z.namelist())
+    assert "modelDescription.xml" in names
+    assert "binaries/linux64/ConstantForceDEA.so" in names
+
+
+def test_binary_links_only_libc_libm_and_loader(binary):
+    out = subprocess.run(["ldd", str(binary)], capture_output=True, text=True, check=True).stdout
+    libs = [line.split()[0] for line in out.strip().splitlines()]
+    allowed = ("linux-vdso.so", "libc.so", "libm.so", "/lib64/ld-linux", "ld-linux")
+    extra = [lib for lib in libs if not any(lib.startswith(a) or a in lib for a in allowed)]
+    assert not extra, f"unexpected shared libraries: {extra}\n{out}"
+    assert "sundials" not in out
+
+
+def test_only_fmi2_symbols_are_exported(binary):
+    out = subprocess.run(["nm", "-D", "--defined-only", str(binary)], capture_output=True, text=True, check=True).stdout
+    symbols = {line.split()[-1] for line in out.strip().splitlines()}
+    assert symbols, out
+    assert all(s.startswith("fmi2") for s in symbols), sorted(s for s in symbols if not s.startswith("fmi2"))
+    missing = set(FMI2_FUNCTIONS) - symbols
+    assert not missing, f"fmi2 functions not exported: {sorted(missing)}"
+
+
+def test_variables_units_and_defaults_follow_the_contract(fmu_path):
+    md = read_model_description(str(fmu_path))
+    assert md.fmiVersion == "2.0" and md.variableNamingConvention == "structured"
+    assert md.coSimulation.modelIdentifier == "ConstantForceDEA" and md.modelExchange is None
+    by_name = {v.name: v for v in md.modelVariables}
+    units = {u.name for u in md.unitDefinitions}
+    for name, unit in CONTRACT_INPUTS.items():
+        v = by_name[name]
+        assert (v.causality, v.variability, v.unit) == ("input", "continuous", unit), name
+    assert float(by_name["x"].start) == 0.014 and float(by_name["V_B"].start) == 0.0
+    for name, unit in CONTRACT_OUTPUTS.items():
+        assert (by_name[name].causality, by_name[name].unit) == ("output", unit), name
+    for name, value in PARAMETERS.items():
+        v = by_name[name]
+        assert (v.causality, v.variability) == ("parameter", "fixed"), name
+        if v.type == "Boolean":
+            assert v.start in (value, str(value).lower()), name
+        else:
+            assert float(v.start) == pytest.approx(value, rel=1e-15), name
+            assert v.unit == PARAM_UNITS[name], name
+    for v in md.modelVariables:
+        if v.type == "Real":
+            assert v.unit in units, f"{v.name}: unit {v.unit!r} not in UnitDefinitions"
+            assert v.declaredType is not None, v.name
+    for u in md.unitDefinitions:
+        assert u.baseUnit is not None, u.name
+
+
+def test_capabilities_and_default_experiment(fmu_path):
+    md = read_model_description(str(fmu_path))
+    cs = md.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    de = md.defaultExperiment
+    assert None not in (de.startTime, de.stopTime, de.stepSize, de.tolerance)
+    assert {"logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logAll"} <= {c.name for c in md.logCategories}
+
+
+def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_root):
+    variables = xml_root.find("ModelVariables").findall("ScalarVariable")
+    name_of = {i + 1: v.get("name") for i, v in enumerate(variables)}
+    outputs = [v.get("name") for v in variables if v.get("causality") == "output"]
+    deps = {}
+    for u in xml_root.find("ModelStructure/Outputs"):
+        deps[name_of[int(u.get("index"))]] = {name_of[int(i)] for i in u.get("dependencies", "").split()}
+    assert list(deps) == outputs
+    expected = {"F_s": {"x", "a"}, "F_a": {"x", "a"}, "F_ve": {"x"}, "F_em": {"x"}, "F_f": {"x"}, "q": set(),
+                "i_B": {"V_B", "x"}, "V_DE": {"x"}, "C_DE": {"x"}, "lambda": {"x"}, "E_field": {"x"},
+                "E_B": set(), "W_em": set(), "P_B": {"V_B", "x"}}
+    for name, want in expected.items():
+        assert deps[name] == want, name
+    for name in ("F_a", "F_f", "F_ve", "F_em", "F_s"):
+        assert "V_B" not in deps[name]
+    initial = [name_of[int(u.get("index"))] for u in xml_root.find("ModelStructure/InitialUnknowns")]
+    assert initial == outputs
