@@ -92,3 +92,12 @@ foreach(t film_electrical film_qlv frame dea_model)
   target_include_directories(test_${t} PRIVATE tests/c)
   add_test(NAME c_${t} COMMAND test_${t})
 endforeach()
+
+# Benchmark: fmi2DoStep timed from C through dlopen (not a test).
+add_executable(bench_dostep bench/bench_dostep.c)
+target_include_directories(bench_dostep PRIVATE ${FMI2_HEADERS_DIR})
+target_link_libraries(bench_dostep PRIVATE ${CMAKE_DL_LIBS})
+add_custom_target(bench
+  COMMAND bench_dostep ${FMU_DIR}/binaries/linux64/ConstantForceDEA.so "${DEA_GUID}" 7
+  DEPENDS bench_dostep fmu
+  COMMENT "fmi2DoStep benchmark")

@@ -95,10 +95,12 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
         /* CVodeReInit zeroes CVODE's counters: keep the totals */
         const SolverStats s = cvd_stats(d);
         d->base = (SolverStats){s.steps, s.rhs_evals, s.jac_evals, 0};
+        if (d->stats_cleared) d->base = (SolverStats){0, 0, 0, 0};
         if ((flag = CVodeReInit(d->cvode, t, d->y)) != CV_SUCCESS)
             return fail(msg, msg_len, "CVodeReInit", flag);
-        d->restarts++;
     }
+    d->stats_cleared = 0;
+    d->restarts++;
     if ((flag = CVodeSVtolerances(d->cvode, rtol, d->abstol)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSVtolerances", flag);
     if ((flag = CVodeSetMaxNumSteps(d->cvode, lim->max_steps)) != CV_SUCCESS)
@@ -135,8 +137,16 @@ int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[
     return 0;
 }
 
+void cvd_clear_stats(CvodeDriver *d)
+{
+    d->stats_cleared = 1;
+    d->restarts = 0;
+    d->base = (SolverStats){0, 0, 0, 0};
+}
+
 SolverStats cvd_stats(const CvodeDriver *d)
 {
+    if (d->stats_cleared) return (SolverStats){0, 0, 0, 0};
     SolverStats s = {0, 0, 0, d->restarts};
     if (d->initialised) {
         CVodeGetNumSteps(d->cvode, &s.steps);

@@ -34,6 +34,7 @@ typedef struct {
     DeaTrajectory traj; /* what the RHS sees during the current advance */
     long restarts;
     SolverStats base; /* counters accumulated before the last CVodeReInit */
+    int stats_cleared; /* counting starts again at the next restart */
     char message[512]; /* the last message CVODE reported */
 } CvodeDriver;
 
@@ -51,6 +52,9 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
  * msg (the solver's own reason); on failure y is left untouched. */
 int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[DEA_NSTATES],
                 char *msg, size_t msg_len);
+/* Counters since creation or the last cvd_clear_stats; restarts counts
+ * every (re)initialisation. */
 SolverStats cvd_stats(const CvodeDriver *d);
+void cvd_clear_stats(CvodeDriver *d);
 
 #endif

@@ -52,6 +52,7 @@ typedef struct {
     double F_a, F_f, F_ve, F_em, F_s;
     double q, V_DE, i_B, C_DE, lambda, E_field;
     double z, sigma_ve, P_B, W_es, E_B, E_RE, E_RL, W_em, U_s, theta_c, theta_r;
+    int solver_steps, solver_rhs_evals, solver_jac_evals, solver_restarts; /* filled by the FMI layer */
 } DeaOutputs;
 
 enum {

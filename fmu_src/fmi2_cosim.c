@@ -289,6 +289,11 @@ static fmi2Status update_outputs(Instance *c, const char *fn)
         ref = (DeaChargeRef){at.x, at.V_B};
     }
     dea_outputs(&c->model, at.x, at.a, at.V_B, y, &ref, &c->s.outputs);
+    const SolverStats st = cvd_stats(&c->solver);
+    c->s.outputs.solver_steps = (int)st.steps;
+    c->s.outputs.solver_rhs_evals = (int)st.rhs_evals;
+    c->s.outputs.solver_jac_evals = (int)st.jac_evals;
+    c->s.outputs.solver_restarts = (int)st.restarts;
     c->s.outputs_dirty = 0;
     return fmi2OK;
 }
@@ -466,6 +471,7 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component component)
     CHECK_ALLOWED("fmi2Reset", M_ANY);
     set_defaults(&c->s);
     c->model_valid = 0;
+    cvd_clear_stats(&c->solver);
     return fmi2OK;
 }
 
@@ -494,12 +500,18 @@ FMI2_Export fmi2Status fmi2GetReal(fmi2Component component, const fmi2ValueRefer
 static fmi2Status get_int_like(Instance *c, const char *fn, VarType type,
                                const fmi2ValueReference vr[], size_t nvr, int value[])
 {
+    fmi2Status status = fmi2OK;
     for (size_t i = 0; i < nvr; ++i) {
         const VarInfo *v = lookup(c, fn, vr[i], type);
         if (!v) return fmi2Error;
+        if (v->causality == VC_OUTPUT) {
+            const fmi2Status s = update_outputs(c, fn);
+            if (s == fmi2Error) return fmi2Error;
+            if (s > status) status = s;
+        }
         value[i] = *(const int *)var_address(c, v);
     }
-    return fmi2OK;
+    return status;
 }
 
 FMI2_Export fmi2Status fmi2GetInteger(fmi2Component component, const fmi2ValueReference vr[],

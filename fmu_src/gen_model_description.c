@@ -166,7 +166,8 @@ int main(int argc, char **argv)
             if (has_start) fprintf(f, " start=\"%.17g\"", v->start);
             fputs("/>\n", f);
         } else if (v->type == VT_INTEGER) {
-            fprintf(f, "      <Integer start=\"%d\"/>\n", (int)v->start);
+            if (has_start) fprintf(f, "      <Integer start=\"%d\"/>\n", (int)v->start);
+            else fputs("      <Integer/>\n", f);
         } else {
             fprintf(f, "      <Boolean start=\"%s\"/>\n", v->start != 0.0 ? "true" : "false");
         }

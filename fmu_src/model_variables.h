@@ -55,6 +55,10 @@
     X(120, "U_s", REAL, OUTPUT, CONTINUOUS, CALCULATED, U_s, "J", 0, RANGE_ANY, DEP_X, "Energy stored in the frame's joint springs (eq. 33); 0 without frame") \
     X(121, "theta_c", REAL, OUTPUT, CONTINUOUS, CALCULATED, theta_c, "rad", 0, RANGE_ANY, DEP_X, "Crank angle of the slider-crank (eq. 26); 0 without frame") \
     X(122, "theta_r", REAL, OUTPUT, CONTINUOUS, CALCULATED, theta_r, "rad", 0, RANGE_ANY, DEP_X, "Connecting-rod angle (eq. 26); 0 without frame") \
+    X(131, "solver.steps", INTEGER, OUTPUT, DISCRETE, CALCULATED, solver_steps, "", 0, RANGE_ANY, DEP_NONE, "CVODE internal steps since initialisation") \
+    X(132, "solver.rhs_evals", INTEGER, OUTPUT, DISCRETE, CALCULATED, solver_rhs_evals, "", 0, RANGE_ANY, DEP_NONE, "Right-hand-side evaluations since initialisation") \
+    X(133, "solver.jac_evals", INTEGER, OUTPUT, DISCRETE, CALCULATED, solver_jac_evals, "", 0, RANGE_ANY, DEP_NONE, "Jacobian evaluations since initialisation") \
+    X(134, "solver.restarts", INTEGER, OUTPUT, DISCRETE, CALCULATED, solver_restarts, "", 0, RANGE_ANY, DEP_NONE, "Solver (re)initialisations since initialisation, one per input discontinuity or state restore") \
     \
     X(201, "film.x_ref", REAL, PARAMETER, FIXED, EXACT, film.x_ref, "m", 0.005, RANGE_POSITIVE, DEP_NONE, "Unstretched film length x'") \
     X(202, "film.y_ref", REAL, PARAMETER, FIXED, EXACT, film.y_ref, "m", 0.0333, RANGE_POSITIVE, DEP_NONE, "Unstretched film width y'") \

@@ -125,7 +125,8 @@ class Actuator:
             unit = v.unit or (v.declaredType.unit if v.declaredType is not None else "") or ""
             self.variables[v.name] = Variable(v.name, v.valueReference, v.type, v.causality, unit,
                                               v.start, v.description or "")
-        self.outputs = tuple(n for n, v in self.variables.items() if v.causality == "output")
+        self.outputs = tuple(n for n, v in self.variables.items() if v.causality == "output" and v.type == "Real")
+        self.counters = tuple(n for n, v in self.variables.items() if v.causality == "output" and v.type == "Integer")
         self.params: dict[str, Any] = {}
         self.set_params(load_parameters(params))
         self.set_params(overrides)
@@ -268,6 +269,11 @@ class Actuator:
         units = {"time": "s"} | {n: self.variables[n].unit for n in INPUTS + out_names}
         return Result(np.asarray(data), units, {"tolerance": tolerance or self.tolerance,
                                                  "params": dict(self.params), "warnings": self.warnings()})
+
+    def solver_stats(self) -> dict[str, int]:
+        """CVODE's counters (steps, RHS and Jacobian evaluations, restarts) of the last run."""
+        values = self._call("getInteger", [self.variables[n].vr for n in self.counters])
+        return {n.split(".", 1)[1]: int(v) for n, v in zip(self.counters, values)}
 
     def _apply_params(self) -> None:
         by_type: dict[str, tuple[list[int], list[Any]]] = {"Real": ([], []), "Integer": ([], []), "Boolean": ([], [])}

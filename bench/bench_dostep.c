@@ -1,0 +1,150 @@
+/* Cost of fmi2DoStep on the default work cycle, timed from C with no Python
+ * between steps: the FMU is loaded with dlopen like any FMI master does.
+ *
+ * Usage: bench_dostep FMU_BINARY.so GUID [repeats]
+ * Prints, for communication steps of 1 ms and 10 ms, the median ns per
+ * doStep (inputs set before each), and CVODE's steps, RHS and Jacobian
+ * evaluations and restarts per doStep. */
+#define _POSIX_C_SOURCE 200809L
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fmi2Functions.h"
+
+#define LOAD(name)                                                     \
+    name##TYPE *name = (name##TYPE *)dlsym(lib, #name);                \
+    if (!name) {                                                       \
+        fprintf(stderr, "missing %s in %s\n", #name, argv[1]);         \
+        return 1;                                                      \
+    }
+
+static void quiet_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                         fmi2String category, fmi2String message, ...)
+{
+    (void)env, (void)name, (void)status, (void)category, (void)message;
+}
+
+/* The work cycle of deasim.scenarios.work_cycle_profiles: 4 kV stepped on at
+ * t = 0, opening 14 -> 36 mm with a trapezoidal velocity (0.8 mm/s peak,
+ * 0.5 s ramps), 0 V and closing back the same way. */
+typedef struct {
+    double x0, dist, v_max, t_acc, t_cruise, t_move;
+} Cycle;
+
+static Cycle default_cycle(void)
+{
+    Cycle c = {0.014, 0.022, 0.8e-3, 0.5, 0.0, 0.0};
+    c.t_cruise = (c.dist - c.v_max * c.t_acc) / c.v_max;
+    c.t_move = 2.0 * c.t_acc + c.t_cruise;
+    return c;
+}
+
+static void cycle_state(const Cycle *c, double t, double *x, double *v, double *a, double *V)
+{
+    const double acc = c->v_max / c->t_acc;
+    const int closing = t >= c->t_move;
+    const double tt = closing ? t - c->t_move : t, s = closing ? -1.0 : 1.0;
+    const double start = closing ? c->x0 + c->dist : c->x0;
+    double p, vel, ac;
+    if (tt < c->t_acc) {
+        p = 0.5 * acc * tt * tt, vel = acc * tt, ac = acc;
+    } else if (tt < c->t_acc + c->t_cruise) {
+        p = 0.5 * acc * c->t_acc * c->t_acc + c->v_max * (tt - c->t_acc), vel = c->v_max, ac = 0.0;
+    } else if (tt < c->t_move) {
+        const double r = c->t_move - tt;
+        p = c->dist - 0.5 * acc * r * r, vel = acc * r, ac = -acc;
+    } else {
+        p = c->dist, vel = 0.0, ac = 0.0;
+    }
+    *x = start + s * p, *v = s * vel, *a = s * ac;
+    *V = closing ? 0.0 : 4000.0;
+}
+
+static double now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e9 * (double)ts.tv_sec + (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: %s FMU_BINARY.so GUID [repeats]\n", argv[0]);
+        return 2;
+    }
+    const int repeats = argc > 3 ? atoi(argv[3]) : 5;
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) {
+        fprintf(stderr, "dlopen: %s\n", dlerror());
+        return 1;
+    }
+    LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
+    LOAD(fmi2EnterInitializationMode) LOAD(fmi2ExitInitializationMode) LOAD(fmi2SetReal)
+    LOAD(fmi2GetReal) LOAD(fmi2GetInteger) LOAD(fmi2DoStep) LOAD(fmi2Reset)
+
+    fmi2CallbackFunctions cb = {quiet_logger, calloc, free, NULL, NULL};
+    fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2False);
+    if (!c) {
+        fprintf(stderr, "fmi2Instantiate failed (GUID?)\n");
+        return 1;
+    }
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
+    const fmi2ValueReference out_vr[1] = {101};       /* F_a */
+    const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
+    const Cycle cyc = default_cycle();
+    const double t_end = 2.0 * cyc.t_move;
+    const double steps[2] = {1e-3, 1e-2};
+    printf("fmi2DoStep on the default work cycle (%.0f s, 4 kV, 14-36 mm, 0.8 mm/s), tolerance 1e-6, "
+           "median of %d runs\n", t_end, repeats);
+    printf("%10s %12s %10s %10s %10s %12s %12s %12s\n", "step (s)", "doSteps", "ns/step", "min ns",
+           "max ns", "cvode/step", "rhs/step", "jac/step");
+    for (int k = 0; k < 2; ++k) {
+        const double h = steps[k];
+        const long n = (long)(t_end / h + 0.5);
+        double *ns = malloc(sizeof(double) * (size_t)repeats);
+        int stats[4] = {0};
+        double sink = 0.0;
+        for (int r = 0; r < repeats; ++r) {
+            fmi2Reset(c);
+            fmi2SetupExperiment(c, fmi2True, 1e-6, 0.0, fmi2False, 0.0);
+            fmi2EnterInitializationMode(c);
+            const double init[4] = {0.0, cyc.x0, 0.0, 0.0};
+            fmi2SetReal(c, in_vr, 4, init);
+            fmi2ExitInitializationMode(c);
+            const double t0 = now_ns();
+            for (long i = 0; i < n; ++i) {
+                const double t = (double)i * h;
+                double u[4];
+                cycle_state(&cyc, t, &u[1], &u[2], &u[3], &u[0]);
+                fmi2SetReal(c, in_vr, 4, u);
+                if (fmi2DoStep(c, t, h, fmi2True) > fmi2Warning) {
+                    fprintf(stderr, "fmi2DoStep failed at t = %g\n", t);
+                    return 1;
+                }
+            }
+            ns[r] = (now_ns() - t0) / (double)n;
+            double fa;
+            fmi2GetReal(c, out_vr, 1, &fa);
+            sink += fa;
+            fmi2GetInteger(c, stat_vr, 4, stats);
+        }
+        qsort(ns, (size_t)repeats, sizeof(double), cmp);
+        printf("%10g %12ld %10.0f %10.0f %10.0f %12.3f %12.3f %12.4f   (restarts %d, F_a(end) %.6g N)\n", h,
+               n, ns[repeats / 2], ns[0], ns[repeats - 1], stats[0] / (double)n, stats[1] / (double)n,
+               stats[2] / (double)n, stats[3], sink / repeats);
+        free(ns);
+    }
+    fmi2FreeInstance(c);
+    dlclose(lib);
+    return 0;
+}

@@ -1,0 +1,99 @@
+"""Benchmarks of the FMU on the default work cycle: numbers printed, never
+asserted.  `python -m deasim bench`."""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+from deasim.actuator import Actuator
+from deasim.paths import REPO_ROOT, default_fmu_path
+from deasim.scenarios import work_cycle_profiles
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import os
+
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, {platform.system()} {platform.release()}"
+
+
+def c_driver(repeats: int) -> str:
+    """Runs the C driver (built by CMake as build/bench_dostep)."""
+    exe = REPO_ROOT / "build" / "bench_dostep"
+    so = REPO_ROOT / "build" / "fmu" / "binaries" / "linux64" / "ConstantForceDEA.so"
+    if not exe.exists() or not so.exists():
+        return f"(C driver not built: {exe}; run ./build.sh)"
+    from fmpy import read_model_description
+
+    guid = read_model_description(str(default_fmu_path())).guid
+    out = subprocess.run([str(exe), str(so), guid, str(repeats)], capture_output=True, text=True, timeout=600)
+    return out.stdout + out.stderr
+
+
+def fmpy_low_level(dt: float, repeats: int) -> tuple[float, int]:
+    """Microseconds per step of deasim's step loop (fmpy's ctypes bindings:
+    SetReal, DoStep, GetReal of every output each step)."""
+    motion, volts, _ = work_cycle_profiles()
+    times = []
+    with Actuator(tolerance=1e-6) as act:
+        n = 0
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            res = act.run(motion, volts, dt=dt)
+            times.append(time.perf_counter() - t0)
+            n = len(res) - 1
+    return 1e6 * statistics.median(times) / n, n
+
+
+def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
+    """Microseconds per step of fmpy.simulate_fmu fed the same inputs."""
+    from fmpy import simulate_fmu
+
+    motion, volts, _ = work_cycle_profiles()
+    t_end = motion.end_time
+    grid = np.arange(0.0, t_end + 0.5 * dt, dt)
+    rows = []
+    for t in grid:
+        x, v, a = motion.state(float(t))
+        rows.append((t, volts.value(float(t)), x, v, a))
+    signals = np.array(rows, dtype=[("time", float), ("V_B", float), ("x", float), ("v", float), ("a", float)])
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        simulate_fmu(str(default_fmu_path()), stop_time=t_end, output_interval=dt, input=signals,
+                     relative_tolerance=1e-6, output=["F_a", "F_f"], logger=_silent)
+        times.append(time.perf_counter() - t0)
+    return 1e6 * statistics.median(times) / (len(grid) - 1), len(grid) - 1
+
+
+def _silent(*args: object) -> None:
+    """fmpy logger that drops the FMU's messages (the cycle's lost-tension warnings)."""
+
+
+def main(args: argparse.Namespace) -> int:
+    repeats = max(1, int(getattr(args, "repeats", 5)))
+    print(f"machine: {machine()}")
+    print("\n== C driver (dlopen, no Python between steps)")
+    print(c_driver(max(repeats, 3)).rstrip())
+    print("\n== through Python (default work cycle, tolerance 1e-6, median of runs)")
+    for dt in (1e-3, 1e-2):
+        us, n = fmpy_low_level(dt, repeats)
+        print(f"  deasim step loop over fmpy's bindings, dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
+    for dt in (1e-3, 1e-2):
+        us, n = fmpy_simulate(dt, max(1, repeats // 2))
+        print(f"  fmpy.simulate_fmu,                     dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
+    return 0
