@@ -25,7 +25,7 @@ from fmpy.fmi2 import (
 )
 
 from deasim.paths import default_fmu_path
-from deasim.profiles import MotionProfile, VoltageProfile, communication_grid
+from deasim.profiles import MotionProfile, VoltageProfile, communication_grid, evaluation_times
 
 INPUTS = ("V_B", "x", "v", "a")
 STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
@@ -203,8 +203,13 @@ class Actuator:
         t0 = motion.t_start
         if t_end is None:
             t_end = max(motion.end_time, max(voltage.breakpoints(), default=t0))
+        breaks = motion.breakpoints() + voltage.breakpoints()
         if grid is None:
-            grid = communication_grid(t0, t_end, dt, motion.breakpoints() + voltage.breakpoints())
+            grid = communication_grid(t0, t_end, dt, breaks)
+        else:
+            grid = np.asarray(grid, dtype=float)
+            dt = float(np.min(np.diff(grid)))
+        eval_t = evaluation_times(grid, breaks, dt)
         out_names = tuple(outputs) if outputs is not None else self.outputs
         for n in out_names:
             if n not in self.variables or self.variables[n].causality != "output":
@@ -240,14 +245,14 @@ class Actuator:
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=len(grid) - 1, unit="step", leave=False, mininterval=0.5)
+            bar = tqdm(total=len(grid) - 1, unit="step", leave=False, mininterval=0.5, disable=None)
         component = self._slave.component
         do_step = self._slave.fmi2DoStep
         try:
             for k in steps:
                 t, h = float(grid[k]), float(grid[k + 1] - grid[k])
-                x, v, a = motion.state(t)
-                V = voltage.value(t)
+                x, v, a = motion.state(float(eval_t[k]))
+                V = voltage.value(float(eval_t[k]))
                 in_val[0], in_val[1], in_val[2], in_val[3] = V, x, v, a
                 self._call("fmi2SetReal", component, in_vr, 4, in_val)
                 try:
@@ -269,6 +274,31 @@ class Actuator:
         units = {"time": "s"} | {n: self.variables[n].unit for n in INPUTS + out_names}
         return Result(np.asarray(data), units, {"tolerance": tolerance or self.tolerance,
                                                  "params": dict(self.params), "warnings": self.warnings()})
+
+    def input_table(self, motion: MotionProfile, voltage: VoltageProfile | None = None, dt: float = 0.01,
+                    t_end: float | None = None) -> np.ndarray:
+        """The inputs a run feeds, as a signal table for any FMI master (fmpy's
+        `simulate_fmu(input=...)`, a cross-check _in.csv): one row per
+        communication point, and two rows (before, after) at each breakpoint, so
+        that a master that applies right-hand values at repeated times feeds
+        exactly what Actuator.run feeds."""
+        voltage = voltage or VoltageProfile(0.0)
+        t0 = motion.t_start
+        if t_end is None:
+            t_end = max(motion.end_time, max(voltage.breakpoints(), default=t0))
+        breaks = motion.breakpoints() + voltage.breakpoints()
+        grid = communication_grid(t0, t_end, dt, breaks)
+        eval_t = evaluation_times(grid, breaks, dt)
+        # before t0: at rest at the start, initial voltage (what run() initialises with)
+        rows = [(t0, voltage.initial, motion.x_start, 0.0, 0.0)]
+        for t, te in zip(map(float, grid), map(float, eval_t)):
+            if te in breaks and te > t0:
+                # a repeated time marks the discontinuity: before, then after
+                rows.append((te, voltage.value_before(te), *motion.state_before(te)))
+                rows.append((te, voltage.value(te), *motion.state(te)))
+            else:
+                rows.append((t, voltage.value(te), *motion.state(te)))
+        return np.array(rows, dtype=[("time", float)] + [(n, float) for n in INPUTS])
 
     def solver_stats(self) -> dict[str, int]:
         """CVODE's counters (steps, RHS and Jacobian evaluations, restarts) of the last run."""

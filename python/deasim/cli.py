@@ -122,6 +122,42 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reference(args: argparse.Namespace) -> int:
+    from deasim.reference import REFERENCE_DIR, REL_TOL, check_all
+
+    names = args.names or list(SCENARIOS)
+    for n in names:
+        if n not in SCENARIOS:
+            raise UsageError(f"unknown scenario {n!r}; scenarios are {', '.join(SCENARIOS)}")
+    report = check_all(names, update=args.update)
+    if args.update:
+        for n in names:
+            print(f"rewrote {REFERENCE_DIR / (n + '.csv')}")
+        return 0
+    bad = 0
+    for n, problems in report.items():
+        if problems:
+            bad += 1
+            print(f"{n}: {len(problems)} difference(s) beyond {REL_TOL:g} of range:")
+            for p in problems[:20]:
+                print(f"  {p}")
+        else:
+            print(f"{n}: matches {REFERENCE_DIR / (n + '.csv')} within {REL_TOL:g} of each signal's range")
+    if bad:
+        print("If the change is intended, regenerate with `python -m deasim reference --update` and commit the CSVs.")
+    return 1 if bad else 0
+
+
+def cmd_crosscheck(args: argparse.Namespace) -> int:
+    from deasim.reference import write_crosscheck
+
+    folder = write_crosscheck(args.dir, dt=args.step)
+    print(f"cross-check folder written: {folder.resolve()}")
+    for f in sorted(folder.iterdir()):
+        print(f"  {f.name}")
+    return 0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from deasim.bench import main as bench_main
 
@@ -148,6 +184,16 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--out", default="out/demo")
     common(d)
     d.set_defaults(func=cmd_demo)
+
+    ref = sub.add_parser("reference", help="compare the scenarios with tests/reference/*.csv (--update rewrites them)")
+    ref.add_argument("names", nargs="*", help="scenarios (default: all)")
+    ref.add_argument("--update", action="store_true", help="regenerate the reference CSVs on purpose")
+    ref.set_defaults(func=cmd_reference)
+
+    cc = sub.add_parser("crosscheck", help="write an FMI cross-check folder another tool can replay")
+    cc.add_argument("dir")
+    cc.add_argument("--step", type=float, default=0.01, help="communication step (s)")
+    cc.set_defaults(func=cmd_crosscheck)
 
     b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
     b.add_argument("--repeats", type=int, default=5)

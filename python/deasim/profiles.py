@@ -167,12 +167,16 @@ class MotionProfile:
         nxt = self.segments[i + 1].x0 if i + 1 < len(self.segments) else self._x
         return nxt, 0.0, 0.0
 
-    def position_before(self, t: float) -> float:
-        """x(t-), the left limit: the position reached at the end of a step that ends at t."""
+    def state_before(self, t: float) -> tuple[float, float, float]:
+        """(x, v, a) at t-, the left limit: where a step that ends at t arrives."""
         i = bisect.bisect_left(self._t0s, t) - 1 if self.segments else -1
         if i >= 0 and t <= self.segments[i].t1:
-            return self.segments[i].state(t)[0]
-        return self.state(t)[0]
+            return self.segments[i].state(t)
+        return self.state(t)
+
+    def position_before(self, t: float) -> float:
+        """x(t-), the left limit of the position."""
+        return self.state_before(t)[0]
 
     def breakpoints(self) -> list[float]:
         pts = {self.t_start}
@@ -237,35 +241,61 @@ class VoltageProfile:
                 break
         return v
 
+    def value_before(self, t: float) -> float:
+        """V_B(t-), the left limit."""
+        v = self.initial
+        for ts, vs in self.switches:
+            if ts < t:
+                v = vs
+            else:
+                break
+        return v
+
     def breakpoints(self) -> list[float]:
         return [t for t, _ in self.switches]
 
 
+def same_instant(a: float, b: float, dt: float) -> bool:
+    """Two times that only rounding tells apart (the rule fmpy's master uses,
+    math.isclose with rel_tol 1e-9, or within 1e-9 of the step)."""
+    return math.isclose(a, b, rel_tol=1e-9) or abs(a - b) <= 1e-9 * dt
+
+
 def communication_grid(t_start: float, t_end: float, dt: float, breakpoints: Iterable[float]) -> np.ndarray:
-    """Regular grid of step dt from t_start to t_end with every breakpoint inside
-    added, so that no profile boundary falls inside a communication step."""
+    """Regular grid t_start + k dt up to t_end, with every breakpoint inside
+    added, so that no profile boundary falls inside a communication step.  A
+    breakpoint that is the same instant as a regular point up to rounding does
+    not add a point: the regular point stands for it (see evaluation_times)."""
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError(f"dt = {dt!r} s is out of range: allowed range is (0, inf)")
     if not (t_end > t_start):
         raise ValueError(f"t_end = {t_end} s must be after t_start = {t_start} s")
     n = int(math.floor((t_end - t_start) / dt + 1e-9))
-    grid = t_start + dt * np.arange(n + 1)
-    # breakpoints win over regular points that are the same instant up to
-    # rounding, so that a switch is never a hair after the step that should
-    # start with it
-    snap = 1e-9 * dt
-    for b in sorted(set(breakpoints) | {t_end}):
-        if not (t_start < b <= t_end):
+    grid = list(t_start + dt * np.arange(n + 1))
+    if not same_instant(grid[-1], t_end, dt):  # else the regular point stands for t_end
+        grid.append(t_end)
+    for b in sorted(set(breakpoints)):
+        if not (t_start < b < t_end):
             continue
-        i = int(np.searchsorted(grid, b))
-        near = [j for j in (i - 1, i) if 0 <= j < len(grid) and abs(grid[j] - b) <= snap]
-        if near:
-            if near[0] > 0:
-                grid[near[0]] = b
-        else:
-            grid = np.insert(grid, i, b)
-    grid = grid[grid <= t_end]
-    return grid
+        i = bisect.bisect_left(grid, b)
+        if any(0 <= j < len(grid) and same_instant(grid[j], b, dt) for j in (i - 1, i)):
+            continue
+        grid.insert(i, b)
+    return np.asarray(grid)
+
+
+def evaluation_times(grid: np.ndarray, breakpoints: Iterable[float], dt: float) -> np.ndarray:
+    """Where to evaluate the profiles for the step that starts at each grid
+    point: the grid time, or the breakpoint it stands for, so that a switch a
+    hair after a regular point still takes effect at that point."""
+    bps = sorted(set(breakpoints))
+    out = np.array(grid, dtype=float)
+    for k, t in enumerate(out):
+        i = bisect.bisect_left(bps, t)
+        for j in (i - 1, i):
+            if 0 <= j < len(bps) and same_instant(bps[j], t, dt):
+                out[k] = max(bps[j], t)
+    return out
 
 
 def _require_finite(name: str, value: float) -> None:

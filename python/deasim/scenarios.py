@@ -63,16 +63,18 @@ def ramp_hold_motion(speed: float, x_start: float = 14 * MM, x_peak: float = 36 
 
 
 def work_cycle_profiles(v_max: float = 0.8 * MM, voltage: float = 4000.0, x_min: float = 14 * MM,
-                        x_max: float = 36 * MM, accel_time: float = 0.5) -> tuple[MotionProfile, VoltageProfile, float]:
-    """Work cycle (seed Fig. 16): voltage stepped on at t = 0, opening with a
-    trapezoidal velocity of peak v_max (accelerating over accel_time), voltage
-    removed at the longest length and closing at 0 V.  Returns the profiles and
-    the time the opening ends."""
+                        x_max: float = 36 * MM, accel_time: float = 0.5,
+                        t_rest: float = 0.0) -> tuple[MotionProfile, VoltageProfile, float]:
+    """Work cycle (seed Fig. 16): after `t_rest` at rest and 0 V, the voltage
+    is stepped on and the opening starts with a trapezoidal velocity of peak
+    v_max (accelerating over accel_time); at the longest length the voltage is
+    removed and the platform closes.  Returns the profiles and the time the
+    opening ends."""
     accel = v_max / accel_time
-    motion = MotionProfile(x_min).move(x_max, v_max, accel)
+    motion = MotionProfile(x_min).hold(t_rest).move(x_max, v_max, accel)
     t_open = motion.end_time
     motion.move(x_min, v_max, accel)
-    volts = VoltageProfile(0.0).set(0.0, voltage).set(t_open, 0.0)
+    volts = VoltageProfile(0.0).set(t_rest, voltage).set(t_open, 0.0)
     return motion, volts, t_open
 
 
@@ -264,13 +266,21 @@ def step_response(act: Actuator, voltage: float = 4000.0, x_hold_mm: float = 25.
     R_L = float(act.parameter_value("elec.R_L"))
     C = float(rv["C_DE"][0])
     tau_model = C * R_E * R_L / (R_E + R_L)
-    # position jump with the voltage on: x_step[0] -> x_step[1] at t = 1 s
-    motion2 = MotionProfile(x_step_mm[0] * MM).hold(1.0).step(x_step_mm[1] * MM).hold(60.0)
-    rp = act.run(motion2, VoltageProfile(voltage), dt=0.01)
+    # position jump with the voltage on: x_step[0] -> x_step[1] at t = 1 s, on a
+    # grid that resolves both the current spike (tau_RC) and the relaxation
+    t_jump, t_hold = 1.0, 60.0
+    motion2 = MotionProfile(x_step_mm[0] * MM).hold(t_jump).step(x_step_mm[1] * MM).hold(t_hold)
+    grid = np.unique(np.concatenate([np.linspace(0.0, t_jump, 11),
+                                     t_jump + np.geomspace(1e-7, t_hold, 600)]))
+    rp = act.run(motion2, VoltageProfile(voltage), grid=grid)
     runs["position-step"] = rp
-    after = rp["time"] > 1.0 - 1e-12
-    tau_f = fit_exponential_time_constant(rp["time"][after], rp["F_ve"][after])
+    after = rp["time"] > t_jump
+    t_a, f_a = rp["time"][after] - t_jump, rp["F_ve"][after]
+    taus = fit_two_exponentials(t_a, f_a, (1 / float(act.parameter_value("prony.nu1")),
+                                            1 / float(act.parameter_value("prony.nu2"))))
     i_jump = float(np.max(np.abs(rp["i_B"][after])))
+    C2 = float(rp["C_DE"][after][0])
+    q0 = float(rp["q"][~after][-1])
     nu1, nu2 = float(act.parameter_value("prony.nu1")), float(act.parameter_value("prony.nu2"))
     summary = {
         "voltage_V": voltage,
@@ -278,12 +288,27 @@ def step_response(act: Actuator, voltage: float = 4000.0, x_hold_mm: float = 25.
         "charge_time_constant_model_s": tau_model,
         "current_peak_A": i_peak,
         "current_peak_model_A": voltage / R_E,
-        "force_step_N": float(rp["F_ve"][after][0] - rp["F_ve"][~after][-1]),
-        "force_relaxation_1_over_e_time_s": tau_f,
+        "position_step_mm": list(x_step_mm),
+        "force_step_N": float(f_a[0] - rp["F_ve"][~after][-1]),
+        "force_relaxation_time_constants_fitted_s": list(taus),
         "prony_time_constants_s": [1 / nu1, 1 / nu2],
-        "current_after_position_jump_A": i_jump,
+        "current_spike_after_jump_A": i_jump,
+        "current_spike_after_jump_model_A": (voltage - q0 / C2) / R_E,
     }
     return ScenarioOutput("step-response", runs, summary)
+
+
+def fit_two_exponentials(t: np.ndarray, y: np.ndarray, guess: tuple[float, float]) -> tuple[float, float]:
+    """Time constants of y ~ a0 + a1 exp(-t/tau1) + a2 exp(-t/tau2), least squares."""
+    from scipy.optimize import curve_fit
+
+    def model(tt: np.ndarray, a0: float, a1: float, l1: float, a2: float, l2: float) -> np.ndarray:
+        return a0 + a1 * np.exp(-tt * np.exp(-l1)) + a2 * np.exp(-tt * np.exp(-l2))
+
+    span = float(y[0] - y[-1])
+    p0 = [float(y[-1]), 0.5 * span, math.log(guess[0]), 0.5 * span, math.log(guess[1])]
+    popt, _ = curve_fit(model, t, y, p0=p0, maxfev=20000)
+    return tuple(sorted((float(math.exp(popt[2])), float(math.exp(popt[4])))))  # type: ignore[return-value]
 
 
 SCENARIOS: dict[str, Callable[..., ScenarioOutput]] = {
