@@ -151,3 +151,27 @@ def test_same_outputs_at_1ms_and_250ms_steps(fmu_path):
         assert np.max(np.abs(a - b)) <= ACC * rng, f"{name}: step sizes disagree by {np.max(np.abs(a - b)) / rng:.2g} of range"
         checked += 1
     assert checked >= 20
+
+
+@pytest.mark.parametrize("z_ref", [0.015, 0.0005, 1.5e-6], ids=["C~0.1nF", "C~3nF", "C~1uF"])
+def test_rc_accuracy_holds_across_capacitance_scales(fmu_path, z_ref):
+    o = {"film.z_ref": z_ref}
+    x = 0.025
+    C = ref.capacitance(x, o)
+    R_E, R_L = ref.p("elec.R_E"), ref.p("elec.R_L")
+    tau = C * R_E * R_L / (R_E + R_L)
+    with Actuator(fmu_path, tolerance=TOL, **{"frame.enabled": False, "film.z_ref": z_ref}) as act:
+        res = act.run(MotionProfile(x).hold(10 * tau), VoltageProfile.constant(100.0), dt=tau / 20)
+    q_exact = C * 100.0 * R_L / (R_E + R_L) * (1 - np.exp(-res["time"] / tau))
+    assert_within_range(res["q"], q_exact, f"q at C = {C:.3g} F")
+
+
+@pytest.mark.parametrize("mu_scale", [0.01, 1.0, 30.0], ids=["kPa", "100kPa", "MPa"])
+def test_prony_accuracy_holds_across_stress_scales(fmu_path, mu_scale):
+    o = {"ogden.mu1": ref.p("ogden.mu1") * mu_scale, "ogden.mu2": ref.p("ogden.mu2") * mu_scale}
+    x = 0.030
+    with Actuator(fmu_path, tolerance=TOL, **{"frame.enabled": False, "film.relaxed_at_start": False}, **o) as act:
+        res = act.run(MotionProfile(x).hold(30.0), dt=0.05)
+    lam = x / ref.p("film.x_ref")
+    expected = ref.force_from_stress(x, ref.sigma_e(lam, o) * ref.g_relax(res["time"]))
+    assert_within_range(res["F_ve"], expected, f"F_ve with sigma_e = {ref.sigma_e(lam, o):.3g} Pa")
