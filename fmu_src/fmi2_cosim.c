@@ -70,7 +70,6 @@ static const char *const LOG_CATEGORY_NAMES[N_LOG_CATEGORIES] = {
 
 /* ---- the instance ---------------------------------------------------- */
 
-#define DEFAULT_TOLERANCE 1e-6
 #define STATE_MAGIC 0x44454153u /* "DEAS" */
 #define BLOB_MAGIC 0x44454142u  /* "DEAB" */
 #define BLOB_FORMAT 1u
@@ -229,7 +228,7 @@ static void set_defaults(DynState *s)
         else *(int *)(base + v->offset) = (int)v->start;
     }
     s->mode = M_INSTANTIATED;
-    s->rtol = DEFAULT_TOLERANCE;
+    s->rtol = DEA_DEFAULT_TOLERANCE;
     s->outputs_dirty = 1;
     s->restart_pending = 1;
 }
@@ -425,7 +424,7 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component component, fmi2Boolean 
                 stopTime, startTime);
         return fmi2Error;
     }
-    c->s.rtol = toleranceDefined ? tolerance : DEFAULT_TOLERANCE;
+    c->s.rtol = toleranceDefined ? tolerance : DEA_DEFAULT_TOLERANCE;
     c->s.start_time = c->s.time = startTime;
     c->s.stop_time_defined = stopTimeDefined ? 1 : 0;
     c->s.stop_time = stopTime;
@@ -657,6 +656,14 @@ FMI2_Export fmi2Status fmi2SetString(fmi2Component component, const fmi2ValueRef
 
 /* ---- co-simulation step ---------------------------------------------- */
 
+/* Rounds a time to the FMU's clock: a multiple of 2^(e - 40) where 2^e is
+ * the time's magnitude (at least 1 s). */
+static double clock_tick(double t)
+{
+    const double q = ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40);
+    return rint(t / q) * q;
+}
+
 /* Whether the new step's inputs continue the last step's trajectory, so that
  * the solver's history stays valid (no restart).  A mismatch at rounding
  * level is no discontinuity: the caller's profile and the polynomial round
@@ -683,7 +690,8 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
     (void)noSetFMUStatePriorToCurrentPoint;
     CHECK_ALLOWED("fmi2DoStep", ALLOWED_DO_STEP);
     DynState *s = &c->s;
-    const double t = currentCommunicationPoint, h = communicationStepSize;
+    const double t = currentCommunicationPoint;
+    double h = communicationStepSize;
     if (!(isfinite(h) && h > 0.0)) {
         LOG_ERR(c, "fmi2DoStep: communicationStepSize = %g is out of range: allowed range is (0, inf)", h);
         return fmi2Error;
@@ -694,7 +702,18 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
                 DEA_NUM(t), DEA_NUM(s->time));
         return fmi2Error;
     }
-    const double t_end = s->time + h;
+    /* The FMU's clock ticks in 2^-40 of the time's magnitude (about a
+     * picosecond per second): masters whose communication points differ only
+     * by rounding (k*h in integer nanoseconds, start + n*h, a running sum)
+     * give CVODE the same stop times and so get the same results. */
+    s->time = clock_tick(t);
+    const double t_end = clock_tick(t + h);
+    if (!(t_end > s->time)) {
+        LOG_ERR(c, "fmi2DoStep: communicationStepSize = %s s is below the FMU's clock resolution at t = %s s",
+                DEA_NUM(h), DEA_NUM(t));
+        return fmi2Error;
+    }
+    h = t_end - s->time; /* the step on the FMU's clock */
     if (s->stop_time_defined && t_end > s->stop_time + 1e-9 * fmax(1.0, fabs(s->stop_time))) {
         LOG_DISCARD(c, "fmi2DoStep: the step to t = %s s goes past stopTime = %s s", DEA_NUM(t_end),
                     DEA_NUM(s->stop_time));

@@ -144,8 +144,8 @@ int main(int argc, char **argv)
                "    <Category name=\"logStatusError\" description=\"Refused calls and parameters\"/>\n"
                "    <Category name=\"logAll\" description=\"Everything\"/>\n"
                "  </LogCategories>\n");
-    fprintf(f, "  <DefaultExperiment startTime=\"0\" stopTime=\"60\" tolerance=\"1e-06\" "
-               "stepSize=\"0.001\"/>\n");
+    fprintf(f, "  <DefaultExperiment startTime=\"%g\" stopTime=\"%g\" tolerance=\"%g\" stepSize=\"%g\"/>\n",
+            DEA_DEFAULT_START, DEA_DEFAULT_STOP, DEA_DEFAULT_TOLERANCE, DEA_DEFAULT_STEP);
 
     fprintf(f, "  <ModelVariables>\n");
     for (size_t i = 0; i < DEA_NVARS; ++i) {

@@ -21,6 +21,13 @@
 #define DEP_V 4
 #define DEP_A 8
 
+/* The DefaultExperiment, and the tolerance used when fmi2SetupExperiment
+ * gives none. */
+#define DEA_DEFAULT_START 0.0
+#define DEA_DEFAULT_STOP 60.0
+#define DEA_DEFAULT_STEP 0.001
+#define DEA_DEFAULT_TOLERANCE 1e-6
+
 /* Value references of the four inputs, used by name in the FMI layer. */
 #define VR_V_B 1
 #define VR_X 2

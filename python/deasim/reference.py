@@ -22,8 +22,8 @@ from deasim.scenarios import SCENARIOS, ScenarioOutput, work_cycle_profiles
 
 REFERENCE_DIR = REPO_ROOT / "tests" / "reference"
 ROWS_PER_RUN = 200
-REL_TOL = 1e-7  # of each signal's range within its run
-TOLERANCE = 1e-8  # solver tolerance of the reference runs
+REL_TOL = 1e-6  # of each signal's range within its run: well above the solver noise
+TOLERANCE = 1e-10  # solver tolerance of the reference runs: close to the exact solution
 
 
 def reference_rows(n: int) -> np.ndarray:
