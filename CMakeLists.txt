@@ -101,3 +101,12 @@ add_custom_target(bench
   COMMAND bench_dostep ${FMU_DIR}/binaries/linux64/ConstantForceDEA.so "${DEA_GUID}" 7
   DEPENDS bench_dostep fmu
   COMMENT "fmi2DoStep benchmark")
+
+# FMI stress driver (10,000 life cycles, bad calls, threads), run by ctest
+# against this build's FMU binary; under DEA_SANITIZE the sanitizers and the
+# leak checker watch it.
+find_package(Threads REQUIRED)
+add_executable(fmi_stress tests/c/fmi_stress.c)
+target_include_directories(fmi_stress PRIVATE ${FMI2_HEADERS_DIR})
+target_link_libraries(fmi_stress PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
+add_test(NAME fmi_stress COMMAND fmi_stress $<TARGET_FILE:ConstantForceDEA> "${DEA_GUID}")

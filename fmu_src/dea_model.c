@@ -42,6 +42,12 @@ const char *dea_num(char *buf, double v)
     return buf;
 }
 
+const char *dea_bound(char *buf, double v)
+{
+    snprintf(buf, 32, "%.6g", v);
+    return buf;
+}
+
 int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len)
 {
     const char *allowed = NULL;
@@ -127,8 +133,8 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         snprintf(msg, msg_len,
                  "frame.r_s0 = %s m is out of range: links frame.r_c = %s m and frame.r_r = "
                  "%s m reach (%s, %s) m",
-                 DEA_NUM(p->frame.r_s0), DEA_NUM(p->frame.r_c), DEA_NUM(p->frame.r_r), DEA_NUM(lo),
-                 DEA_NUM(hi));
+                 DEA_NUM(p->frame.r_s0), DEA_NUM(p->frame.r_c), DEA_NUM(p->frame.r_r), DEA_BOUND(lo),
+                 DEA_BOUND(hi));
         return -1;
     }
     return 0;
@@ -146,7 +152,7 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
         snprintf(msg, msg_len,
                  "%s = %s m is out of range: the frame (r_c = %s m, r_r = %s m) reaches "
                  "(%s, %s) m",
-                 what, DEA_NUM(x), DEA_NUM(m->frame.r_c), DEA_NUM(m->frame.r_r), DEA_NUM(lo), DEA_NUM(hi));
+                 what, DEA_NUM(x), DEA_NUM(m->frame.r_c), DEA_NUM(m->frame.r_r), DEA_BOUND(lo), DEA_BOUND(hi));
         return -1;
     }
     return 0;

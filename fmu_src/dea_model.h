@@ -116,6 +116,10 @@ const char *dea_num(char *buf, double v);
 /* The same in a temporary buffer that lives until the end of the enclosing
  * full expression's block: for message arguments. */
 #define DEA_NUM(v) dea_num((char[32]){0}, (v))
+/* Bounds derived from other values (a linkage's reach) are shown to six
+ * digits: 0.0111, not 0.011099999999999999. */
+#define DEA_BOUND(v) dea_bound((char[32]){0}, (v))
+const char *dea_bound(char *buf, double v);
 
 /* 0 if value lies in range, else -1 with "name = value is out of range:
  * allowed range is ..." in msg. */

@@ -88,6 +88,7 @@ typedef struct {
      * h after a step, 0 once x, v or a has been set */
     double tau_out;
     int outputs_dirty;
+    int stale_warned; /* "outputs not updated" said once until the inputs change */
     /* the last step's trajectory, to tell a continuation from a jump */
     DeaTrajectory last_traj;
     double last_h;
@@ -276,7 +277,8 @@ static fmi2Status update_outputs(Instance *c, const char *fn)
     DeaInputs at = c->s.inputs;
     at.x = output_position(&c->s);
     if (!inputs_usable(c, &at, c->msg, sizeof c->msg)) {
-        LOG_WARN(c, "%s: outputs not updated: %s", fn, c->msg);
+        if (!c->s.stale_warned) LOG_WARN(c, "%s: outputs not updated: %s", fn, c->msg);
+        c->s.stale_warned = 1;
         return fmi2Warning;
     }
     double y0[DEA_NSTATES];
@@ -573,6 +575,7 @@ static void store(Instance *c, const VarInfo *v, double value)
     else *(int *)addr = (int)value;
     if (v->causality == VC_PARAMETER) c->model_valid = 0;
     c->s.outputs_dirty = 1;
+    c->s.stale_warned = 0;
     /* a new position, velocity or acceleration starts a new trajectory at
      * the current time; a new voltage does not move the platform */
     if (v->causality == VC_INPUT && v->vr != VR_V_B) c->s.tau_out = 0.0;
