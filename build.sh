@@ -69,7 +69,15 @@ test)
     say "== C unit tests under AddressSanitizer + UBSan (ctest)"
     (cd build-asan && ctest --output-on-failure)
     say "== FMU and harness tests (pytest)"
-    DEASIM_ASAN_BUILD="$ROOT/build-asan" "$PY" -m pytest -q tests/python
+    "$PY" -m pytest -q tests/python
+    say "== FMI tests against the FMU built with AddressSanitizer + UBSan (pytest)"
+    # the sanitizer runtime must come first in a Python process; CPython's own
+    # allocations are not ours to leak-check (the C stress test does that)
+    LD_PRELOAD="$(cc -print-file-name=libasan.so)" \
+        ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+        DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" "$PY" -m pytest -q -p no:cacheprovider \
+        tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
+        tests/python/test_call_sequences.py tests/python/test_instances.py
     ;;
 bench)
     "$PY" -m deasim bench

@@ -90,7 +90,7 @@ typedef struct {
     int outputs_dirty;
     int stale_warned; /* "outputs not updated" said once until the inputs change */
     /* the last step's trajectory, to tell a continuation from a jump */
-    DeaTrajectory last_traj;
+    DeaTrajectory last_traj; /* on the FMU's clock, as the solver sees it */
     double last_h;
     int restart_pending;
     int over_breakdown, tension_lost; /* for one warning per crossing */
@@ -705,18 +705,19 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
                 DEA_NUM(t), DEA_NUM(s->time));
         return fmi2Error;
     }
-    /* The FMU's clock ticks in 2^-40 of the time's magnitude (about a
-     * picosecond per second): masters whose communication points differ only
-     * by rounding (k*h in integer nanoseconds, start + n*h, a running sum)
-     * give CVODE the same stop times and so get the same results. */
-    s->time = clock_tick(t);
-    const double t_end = clock_tick(t + h);
-    if (!(t_end > s->time)) {
+    /* The solver runs on the FMU's clock, which ticks in 2^-40 of the time's
+     * magnitude (about a picosecond per second): masters whose communication
+     * points differ only by rounding (k*h in integer nanoseconds, start + n*h,
+     * a running sum) give CVODE the same times and so get the same results.
+     * The master's own times are what the FMU reports. */
+    const double t_end = t + h;
+    const double clock_start = clock_tick(t), clock_end = clock_tick(t_end);
+    if (!(clock_end > clock_start)) {
         LOG_ERR(c, "fmi2DoStep: communicationStepSize = %s s is below the FMU's clock resolution at t = %s s",
                 DEA_NUM(h), DEA_NUM(t));
         return fmi2Error;
     }
-    h = t_end - s->time; /* the step on the FMU's clock */
+    const double h_clock = clock_end - clock_start;
     if (s->stop_time_defined && t_end > s->stop_time + 1e-9 * fmax(1.0, fabs(s->stop_time))) {
         LOG_DISCARD(c, "fmi2DoStep: the step to t = %s s goes past stopTime = %s s", DEA_NUM(t_end),
                     DEA_NUM(s->stop_time));
@@ -725,9 +726,9 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Discard;
     }
 
-    DeaTrajectory tr = {s->time, s->inputs.x, s->inputs.v, s->inputs.a, s->inputs.V_B};
+    DeaTrajectory tr = {clock_start, s->inputs.x, s->inputs.v, s->inputs.a, s->inputs.V_B};
     double x_min, x_max;
-    dea_trajectory_range(&tr, h, &x_min, &x_max);
+    dea_trajectory_range(&tr, h_clock, &x_min, &x_max);
     if (!inputs_usable(c, &s->inputs, c->msg, sizeof c->msg) ||
         dea_position_check(&c->model, x_min, "x (smallest position within the step)", c->msg,
                            sizeof c->msg) != 0 ||
@@ -747,7 +748,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         double scale[DEA_NSTATES];
         dea_state_scales(&c->model, &s->inputs, s->y, scale);
         const SolverLimits lim = solver_limits(&s->params);
-        if (cvd_restart(&c->solver, s->time, s->y, scale, s->rtol, &lim, c->msg, sizeof c->msg) != 0) {
+        if (cvd_restart(&c->solver, clock_start, s->y, scale, s->rtol, &lim, c->msg, sizeof c->msg) != 0) {
             LOG_ERR(c, "fmi2DoStep: %s", c->msg);
             return fmi2Error;
         }
@@ -756,7 +757,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
     }
 
     double y[DEA_NSTATES];
-    if (cvd_advance(&c->solver, &tr, t_end, y, c->msg, sizeof c->msg) != 0) {
+    if (cvd_advance(&c->solver, &tr, clock_end, y, c->msg, sizeof c->msg) != 0) {
         /* the FMU stays exactly at the start of the failed step */
         s->restart_pending = 1;
         s->mode = M_STEP_FAILED;
@@ -766,12 +767,12 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Discard;
     }
     memcpy(s->y, y, sizeof y);
-    s->charge_ref = (DeaChargeRef){dea_trajectory_position(&tr, t_end), tr.V_B};
+    s->charge_ref = (DeaChargeRef){dea_trajectory_position(&tr, clock_end), tr.V_B};
     s->time = t_end;
     s->last_successful_time = t_end;
     s->last_traj = tr;
-    s->last_h = h;
-    s->tau_out = h;
+    s->last_h = h_clock;
+    s->tau_out = h_clock;
     s->outputs_dirty = 1;
     s->mode = M_STEP_COMPLETE;
     if (update_outputs(c, "fmi2DoStep") != fmi2OK) return fmi2Error; /* cannot happen: x checked */
