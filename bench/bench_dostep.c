@@ -1,7 +1,7 @@
 /* Cost of fmi2DoStep on the default work cycle, timed from C with no Python
  * between steps: the FMU is loaded with dlopen like any FMI master does.
  *
- * Usage: bench_dostep FMU_BINARY.so GUID [repeats]
+ * Usage: bench_dostep FMU_BINARY.so GUID [repeats [tolerance [max_order]]]
  * Prints, for communication steps of 1 ms and 10 ms, the median ns per
  * doStep (inputs set before each), and CVODE's steps, RHS and Jacobian
  * evaluations and restarts per doStep. */
@@ -83,6 +83,8 @@ int main(int argc, char **argv)
         return 2;
     }
     const int repeats = argc > 3 ? atoi(argv[3]) : 5;
+    const double tol = argc > 4 ? atof(argv[4]) : 1e-6;
+    const int max_order = argc > 5 ? atoi(argv[5]) : 5;
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) {
         fprintf(stderr, "dlopen: %s\n", dlerror());
@@ -90,7 +92,7 @@ int main(int argc, char **argv)
     }
     LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
     LOAD(fmi2EnterInitializationMode) LOAD(fmi2ExitInitializationMode) LOAD(fmi2SetReal)
-    LOAD(fmi2GetReal) LOAD(fmi2GetInteger) LOAD(fmi2DoStep) LOAD(fmi2Reset)
+    LOAD(fmi2GetReal) LOAD(fmi2GetInteger) LOAD(fmi2SetInteger) LOAD(fmi2DoStep) LOAD(fmi2Reset)
 
     fmi2CallbackFunctions cb = {quiet_logger, calloc, free, NULL, NULL};
     fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2False);
@@ -104,8 +106,8 @@ int main(int argc, char **argv)
     const Cycle cyc = default_cycle();
     const double t_end = 2.0 * cyc.t_move;
     const double steps[2] = {1e-3, 1e-2};
-    printf("fmi2DoStep on the default work cycle (%.0f s, 4 kV, 14-36 mm, 0.8 mm/s), tolerance 1e-6, "
-           "median of %d runs\n", t_end, repeats);
+    printf("fmi2DoStep on the default work cycle (%.0f s, 4 kV, 14-36 mm, 0.8 mm/s), tolerance %g, "
+           "max order %d, median of %d runs\n", t_end, tol, max_order, repeats);
     printf("%10s %12s %10s %10s %10s %12s %12s %12s\n", "step (s)", "doSteps", "ns/step", "min ns",
            "max ns", "cvode/step", "rhs/step", "jac/step");
     for (int k = 0; k < 2; ++k) {
@@ -116,7 +118,9 @@ int main(int argc, char **argv)
         double sink = 0.0;
         for (int r = 0; r < repeats; ++r) {
             fmi2Reset(c);
-            fmi2SetupExperiment(c, fmi2True, 1e-6, 0.0, fmi2False, 0.0);
+            fmi2SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
+            const fmi2ValueReference order_vr = 302; /* solver.max_order */
+            fmi2SetInteger(c, &order_vr, 1, &max_order);
             fmi2EnterInitializationMode(c);
             const double init[4] = {0.0, cyc.x0, 0.0, 0.0};
             fmi2SetReal(c, in_vr, 4, init);

@@ -50,6 +50,10 @@ int cvd_create(CvodeDriver *d, const DeaModel *model, char *msg, size_t msg_len)
     if (SUNContext_Create(NULL, &d->ctx) != 0) return fail(msg, msg_len, "SUNContext_Create", -1);
     d->y = N_VNew_Serial(DEA_NSTATES, d->ctx);
     d->abstol = N_VNew_Serial(DEA_NSTATES, d->ctx);
+    /* fused vector operations (CVODE clones y): with seven states the cost
+     * is in the calls, not the arithmetic */
+    if (d->y && N_VEnableFusedOps_Serial(d->y, SUNTRUE) != 0)
+        return fail(msg, msg_len, "N_VEnableFusedOps_Serial", -1);
     d->A = SUNDenseMatrix(DEA_NSTATES, DEA_NSTATES, d->ctx);
     d->cvode = CVodeCreate(CV_BDF, d->ctx);
     if (!d->y || !d->abstol || !d->A || !d->cvode) return fail(msg, msg_len, "allocation", -1);

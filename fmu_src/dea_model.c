@@ -122,6 +122,7 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
     m->frame = (FrameParams){p->frame.r_c, p->frame.r_r, p->frame.r_s0,
                              {p->frame.K1, p->frame.K2, p->frame.K3}};
     m->frame_enabled = p->frame.enabled != 0;
+    m->frame_ref = frame_reference(&m->frame);
     m->relaxed_at_start = p->film.relaxed_at_start != 0;
     m->moving_mass = p->frame.m_s + p->film.m_eq;
     m->g = p->g;
@@ -252,11 +253,11 @@ void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double
     o->F_f = o->F_ve + o->F_em;
 
     if (m->frame_enabled) {
-        const FrameKinematics k = frame_kinematics(&m->frame, x);
-        o->F_s = frame_force(&m->frame, x, m->moving_mass, a, m->g);
-        o->U_s = frame_joint_energy(&m->frame, x);
-        o->theta_c = k.theta_c;
-        o->theta_r = k.theta_r;
+        const FrameState fs = frame_state(&m->frame, &m->frame_ref, x);
+        o->F_s = fs.spring_force + m->moving_mass * (a + m->g); /* eqs. (30), (38) */
+        o->U_s = fs.energy;
+        o->theta_c = fs.k.theta_c;
+        o->theta_r = fs.k.theta_r;
     } else {
         o->F_s = o->U_s = o->theta_c = o->theta_r = 0.0;
     }

@@ -73,6 +73,7 @@ typedef struct {
     OgdenParams ogden;
     PronyParams prony;
     FrameParams frame;
+    FrameReference frame_ref; /* undeflected joint angles, from frame */
     int frame_enabled;
     int relaxed_at_start;
     double moving_mass; /* m_s + m_eq, eq. (30) */

@@ -4,10 +4,13 @@
 
 double ogden_stress(const OgdenParams *p, double lambda, double lambda_p)
 {
+    /* lambda^a and (lambda lambda_p)^-a through one logarithm each: the RHS
+     * evaluates this at every solver iteration */
+    const double ln_l = log(lambda), ln_llp = ln_l + log(lambda_p);
     double s = 0.0;
     for (int k = 0; k < OGDEN_TERMS; ++k) {
         const double a = p->alpha[k];
-        s += p->mu[k] * (pow(lambda, a) - pow(lambda * lambda_p, -a));
+        s += p->mu[k] * (exp(a * ln_l) - exp(-a * ln_llp));
     }
     return s;
 }

@@ -40,34 +40,52 @@ static void joint_angles(const FrameKinematics *k, double th[FRAME_JOINTS])
     th[2] = k->theta_r;
 }
 
+FrameReference frame_reference(const FrameParams *p)
+{
+    FrameReference ref;
+    const FrameKinematics k0 = frame_kinematics(p, p->r_s0);
+    joint_angles(&k0, ref.angle0);
+    return ref;
+}
+
+FrameState frame_state(const FrameParams *p, const FrameReference *ref, double r_s)
+{
+    FrameState st;
+    st.k = frame_kinematics(p, r_s);
+    double th[FRAME_JOINTS];
+    joint_angles(&st.k, th);
+    double u_half = 0.0;
+    for (int j = 0; j < FRAME_JOINTS; ++j) {
+        st.deflection[j] = th[j] - ref->angle0[j];
+        u_half += 0.5 * p->K[j] * st.deflection[j] * st.deflection[j];
+    }
+    st.energy = 2.0 * u_half; /* two identical slider-cranks */
+    /* eq. (34): e_C = T_C^t K_f (v_C - v_C0); e_Cs = 0 and e_Cm the torques on th_c, th_r */
+    const double *d = st.deflection;
+    const double e_cm_c = p->K[0] * d[0] + p->K[1] * d[1];
+    const double e_cm_r = -p->K[1] * d[1] + p->K[2] * d[2];
+    /* eq. (38), with eq. (28) e_kD = T^t e_kI: factor 2 for the two halves */
+    st.spring_force = 2.0 * (st.k.beta_c * e_cm_c + st.k.beta_r * e_cm_r);
+    return st;
+}
+
 void frame_joint_deflections(const FrameParams *p, double r_s, double d[FRAME_JOINTS])
 {
-    const FrameKinematics k = frame_kinematics(p, r_s);
-    const FrameKinematics k0 = frame_kinematics(p, p->r_s0);
-    double th[FRAME_JOINTS], th0[FRAME_JOINTS];
-    joint_angles(&k, th);
-    joint_angles(&k0, th0);
-    for (int j = 0; j < FRAME_JOINTS; ++j) d[j] = th[j] - th0[j];
+    const FrameReference ref = frame_reference(p);
+    const FrameState st = frame_state(p, &ref, r_s);
+    for (int j = 0; j < FRAME_JOINTS; ++j) d[j] = st.deflection[j];
 }
 
 double frame_joint_energy(const FrameParams *p, double r_s)
 {
-    double d[FRAME_JOINTS], u_half = 0.0;
-    frame_joint_deflections(p, r_s, d);
-    for (int j = 0; j < FRAME_JOINTS; ++j) u_half += 0.5 * p->K[j] * d[j] * d[j];
-    return 2.0 * u_half; /* two identical slider-cranks */
+    const FrameReference ref = frame_reference(p);
+    return frame_state(p, &ref, r_s).energy;
 }
 
 double frame_spring_force(const FrameParams *p, double r_s)
 {
-    const FrameKinematics k = frame_kinematics(p, r_s);
-    double d[FRAME_JOINTS];
-    frame_joint_deflections(p, r_s, d);
-    /* eq. (34): e_C = T_C^t K_f (v_C - v_C0); e_Cs = 0 and e_Cm the torques on th_c, th_r */
-    const double e_cm_c = p->K[0] * d[0] + p->K[1] * d[1];
-    const double e_cm_r = -p->K[1] * d[1] + p->K[2] * d[2];
-    /* eq. (38), with eq. (28) e_kD = T^t e_kI: factor 2 for the two halves */
-    return 2.0 * (k.beta_c * e_cm_c + k.beta_r * e_cm_r);
+    const FrameReference ref = frame_reference(p);
+    return frame_state(p, &ref, r_s).spring_force;
 }
 
 double frame_force(const FrameParams *p, double r_s, double moving_mass, double a, double g)

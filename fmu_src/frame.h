@@ -22,6 +22,23 @@ typedef struct {
     double beta_r;  /* d theta_r / d r_s, eq. (29) */
 } FrameKinematics;
 
+/* Everything the frame contributes at one slider position, computed in one
+ * pass (the FMU's outputs need all of it at every step). */
+typedef struct {
+    FrameKinematics k;
+    double deflection[FRAME_JOINTS]; /* joint rotations from the undeflected frame */
+    double energy;                   /* both halves (J) */
+    double spring_force;             /* 2 T^t e_Cm of eq. (38) (N) */
+} FrameState;
+
+/* Joint angles of the undeflected frame (at r_s0), computed once. */
+typedef struct {
+    double angle0[FRAME_JOINTS];
+} FrameReference;
+
+FrameReference frame_reference(const FrameParams *p);
+FrameState frame_state(const FrameParams *p, const FrameReference *ref, double r_s);
+
 /* Open interval of slider positions the linkage reaches: |r_r - r_c| < r_s < r_r + r_c. */
 void frame_reach(const FrameParams *p, double *r_s_min, double *r_s_max);
 /* 1 if r_s lies strictly inside the reach. */
