@@ -4,7 +4,13 @@
 
 void frame_reach(const FrameParams *p, double *r_s_min, double *r_s_max)
 {
-    *r_s_min = fabs(p->r_r - p->r_c);
+    /* |r_r - r_c| < r_s < r_r + r_c closes the triangle.  With a crank longer
+     * than the rod, eq. (26)'s branch theta_r = -asin(r_c sin(theta_c) / r_r)
+     * (xi = r_r cos(theta_r) > 0) also needs the slider beyond the crank pin's
+     * foot, r_s > sqrt(r_c^2 - r_r^2): there the rod stands perpendicular to
+     * the slider line, xi = 0 and eq. (29) is singular. */
+    const double fold = p->r_c > p->r_r ? sqrt(p->r_c * p->r_c - p->r_r * p->r_r) : 0.0;
+    *r_s_min = fmax(fabs(p->r_r - p->r_c), fold);
     *r_s_max = p->r_r + p->r_c;
 }
 

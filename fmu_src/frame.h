@@ -39,7 +39,9 @@ typedef struct {
 FrameReference frame_reference(const FrameParams *p);
 FrameState frame_state(const FrameParams *p, const FrameReference *ref, double r_s);
 
-/* Open interval of slider positions the linkage reaches: |r_r - r_c| < r_s < r_r + r_c. */
+/* Open interval of slider positions the model holds for: |r_r - r_c| < r_s <
+ * r_r + r_c, and r_s > sqrt(r_c^2 - r_r^2) when the crank is longer than the
+ * rod (eq. 26's branch, xi > 0). */
 void frame_reach(const FrameParams *p, double *r_s_min, double *r_s_max);
 /* 1 if r_s lies strictly inside the reach. */
 int frame_reaches(const FrameParams *p, double r_s);

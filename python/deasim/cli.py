@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -158,6 +159,47 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_design(args: argparse.Namespace) -> int:
+    from deasim.figures import design_figures
+    from deasim.frame_design import band_against_speed, design_frame
+
+    if args.state not in ("on", "off"):
+        raise UsageError(f"--state {args.state!r}: allowed values are on and off")
+    film = load_parameters(args.params) if args.params else {}
+    for p in args.param or []:
+        k, v = parse_param(p)
+        film[k] = v
+    rng = (args.range[0] * MM, args.range[1] * MM)
+    print(f"designing the frame: {args.voltage:g} V, {args.range[0]:g}-{args.range[1]:g} mm, "
+          f"{args.speed:g} mm/s peak, {args.state.upper()} state, links <= {args.max_link:g} mm"
+          + (f", target {args.target:g} N" if args.target is not None else ", target free")
+          + (f", thrust >= {args.min_thrust:g} N" if args.min_thrust is not None else ""))
+    d = design_frame(film, voltage=args.voltage, x_range=rng, v_max=args.speed * MM, state=args.state,
+                     target=args.target, max_link=args.max_link * MM, maxiter=args.maxiter, fmu=args.fmu,
+                     allowable=args.allowable * 1e6, min_thrust=args.min_thrust)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    d.to_json(out, {k: v for k, v in film.items() if not k.startswith("frame.")})
+    print(f"frame: r_c = {1e3 * d.values['frame.r_c']:.3f} mm, r_r = {1e3 * d.values['frame.r_r']:.3f} mm, "
+          f"r_s0 = {1e3 * d.values['frame.r_s0']:.3f} mm, K = {d.values['frame.K1']:.5g}, "
+          f"{d.values['frame.K2']:.5g}, {d.values['frame.K3']:.5g} N.m/rad")
+    print(f"thrust from the FMU run with this frame: mean {d.mean_N:.4f} N, band {d.band_N:.4f} N "
+          f"({100 * d.band_N / abs(d.mean_N):.1f} %), min {d.min_N:.4f} N, max {d.max_N:.4f} N "
+          f"(search estimate {d.search_band_N:.4f} N)")
+    print(f"search: {d.seconds:.1f} s, {d.evaluations} linkage evaluations")
+    print("hinges (two close-wound springs per joint, eq. 39):")
+    for h in d.hinges:
+        dims = (f"wire {h.wire_d_mm} mm, outer diameter {h.outer_D_mm:.2f} mm, coil {h.coil_length_mm:.2f} mm "
+                f"({h.coils:.1f} coils), stress {h.stress_MPa:.0f} MPa" if h.wire_d_mm else "")
+        print(f"  {h.joint}: K = {h.K:.5g} N.m/rad, largest rotation {math.degrees(h.theta_max):.1f} deg: "
+              f"{'OK' if h.ok else 'FAILS'} {dims} ({h.reason})")
+    speeds = band_against_speed(film, d.values, args.voltage, rng, args.state, fmu=args.fmu)
+    figs = design_figures(d, film, speeds, out.parent)
+    print("band against peak speed: " + ", ".join(f"{s:g} mm/s: {b:.3f} N" for s, b, _ in speeds))
+    print(f"wrote {out}" + "".join(f"\n  figure {f}" for f in figs))
+    return 0 if all(h.ok for h in d.hinges) else 3
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from deasim.bench import main as bench_main
 
@@ -194,6 +236,21 @@ def build_parser() -> argparse.ArgumentParser:
     cc.add_argument("dir")
     cc.add_argument("--step", type=float, default=0.01, help="communication step (s)")
     cc.set_defaults(func=cmd_crosscheck)
+
+    ds = sub.add_parser("design", help="design the compliant frame for a flat thrust and dimension its hinges")
+    ds.add_argument("--voltage", type=float, default=4000.0, help="V (default 4000)")
+    ds.add_argument("--range", type=float, nargs=2, default=(19.0, 33.0), metavar=("X_MIN", "X_MAX"), help="mm")
+    ds.add_argument("--speed", type=float, default=0.8, help="peak speed of the opening, mm/s (default 0.8)")
+    ds.add_argument("--state", default="on", help="on (opening under voltage) or off (closing at 0 V)")
+    ds.add_argument("--target", type=float, default=None, help="thrust to aim at, N (default: free)")
+    ds.add_argument("--min-thrust", type=float, default=None, help="keep F_a >= this over the range, N")
+    ds.add_argument("--max-link", type=float, default=60.0, help="longest link, mm (default 60)")
+    ds.add_argument("--allowable", type=float, default=1000.0, help="allowable bending stress, MPa (default 1000)")
+    ds.add_argument("--maxiter", type=int, default=60, help="generations of the global search")
+    ds.add_argument("--params", metavar="FILM.json", help="film parameters (default: the FMU's)")
+    ds.add_argument("--param", action="append", metavar="NAME=VALUE")
+    ds.add_argument("--out", required=True, metavar="FRAME.json")
+    ds.set_defaults(func=cmd_design)
 
     b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
     b.add_argument("--repeats", type=int, default=5)

@@ -124,3 +124,32 @@ def write_figures(out: ScenarioOutput, folder: Path) -> list[Path]:
 
 
 __all__ = ["write_figures"]
+
+
+def design_figures(design, film_params, speeds, folder: Path) -> list[Path]:
+    """F_f, F_s and F_a against x in both states (seed Figs. 4 and 18), and the
+    thrust band against the peak speed."""
+    folder.mkdir(parents=True, exist_ok=True)
+    r = design.verification
+    t_open = r.meta["t_open"]
+    op, cl = phase(r, 0.0, t_open), phase(r, t_open, r["time"][-1])
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for sel, style, label in ((op, "-", "ON, opening"), (cl, "--", "OFF, closing")):
+        ax.plot(r["x"][sel] / MM, r["F_f"][sel], style, color="C0", label=f"F_f {label}")
+        ax.plot(r["x"][sel] / MM, r["F_s"][sel], style, color="C2", label=f"F_s {label}")
+        ax.plot(r["x"][sel] / MM, r["F_a"][sel], style, color="C3", label=f"F_a {label}")
+    lo, hi = design.settings["x_range_mm"]
+    ax.axvspan(lo, hi, color="0.9", zorder=0, label=f"design range {lo:g}-{hi:g} mm")
+    ax.set(xlabel="actuator length x (mm)", ylabel="force (N)",
+           title=f"Designed frame: F_a band {design.band_N:.3f} N about {design.mean_N:.3f} N ({design.settings['state'].upper()})")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    p1 = _save(fig, folder / "design_forces.png")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([s for s, _, _ in speeds], [b for _, b, _ in speeds], "o-")
+    ax.axvline(design.settings["v_max_mm_s"], color="0.6", ls=":", label="design speed")
+    ax.set(xscale="log", xlabel="peak speed (mm/s)", ylabel="thrust band max - min (N)",
+           title="Thrust band of the designed frame against speed")
+    ax.legend()
+    ax.grid(alpha=0.3, which="both")
+    return [p1, _save(fig, folder / "design_band_vs_speed.png")]

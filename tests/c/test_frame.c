@@ -30,6 +30,17 @@ int main(void)
         /* eq. (38) = 2 dU_half / dr_s (virtual work) */
         CHECK_CLOSE(frame_spring_force(&FR, r_s), CENTRAL_DIFF(energy_of, r_s, 1e-7), 1e-6, 1e-12);
     }
+    /* a crank longer than the rod: eq. (26)'s branch ends where the rod stands
+     * perpendicular to the slider line, at sqrt(r_c^2 - r_r^2) */
+    const FrameParams longc = {0.05, 0.03, 0.06, {0.01, 0.01, 0.01}};
+    frame_reach(&longc, &lo, &hi);
+    CHECK_CLOSE(lo, 0.04, 1e-15, 0.0);
+    CHECK_CLOSE(hi, 0.08, 1e-15, 0.0);
+    CHECK(!frame_reaches(&longc, 0.03) && frame_reaches(&longc, 0.041));
+    const FrameKinematics kl = frame_kinematics(&longc, 0.05);
+    CHECK(cos(kl.theta_r) > 0.0);
+    CHECK_CLOSE(longc.r_c * cos(kl.theta_c) + longc.r_r * cos(kl.theta_r), 0.05, 1e-13, 0.0);
+
     /* undeflected frame: no energy and no force */
     CHECK_CLOSE(frame_joint_energy(&FR, FR.r_s0), 0.0, 0.0, 1e-18);
     CHECK_CLOSE(frame_spring_force(&FR, FR.r_s0), 0.0, 0.0, 1e-15);
