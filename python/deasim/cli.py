@@ -200,6 +200,24 @@ def cmd_design(args: argparse.Namespace) -> int:
     return 0 if all(h.ok for h in d.hinges) else 3
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from deasim.sweep import describe, sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: allowed range is integers >= 1")
+    where = f"the scheduler at {args.scheduler}" if args.scheduler else \
+        f"a local Dask cluster of {args.workers or __import__('os').cpu_count()} worker processes"
+    print(f"sweep {args.spec} on {where}")
+    from deasim.sweep import Spec
+
+    spec = Spec.load(args.spec)
+    rows, wall = sweep(args.spec, args.out, args.scheduler, args.workers, args.fmu, progress=not args.quiet)
+    print(describe(spec, rows))
+    print(f"wall time {wall:.2f} s for {len(rows)} runs ({wall / max(len(rows), 1) * 1e3:.1f} ms per run)")
+    print(f"results in {Path(args.out).resolve()}: results.csv, results.parquet, one figure per varied parameter")
+    return 0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from deasim.bench import main as bench_main
 
@@ -251,6 +269,14 @@ def build_parser() -> argparse.ArgumentParser:
     ds.add_argument("--param", action="append", metavar="NAME=VALUE")
     ds.add_argument("--out", required=True, metavar="FRAME.json")
     ds.set_defaults(func=cmd_design)
+
+    sw = sub.add_parser("sweep", help="parameter sweep or Monte Carlo study on Dask")
+    sw.add_argument("spec", metavar="SPEC.json")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler (default: a local cluster)")
+    sw.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core)")
+    sw.add_argument("--out", required=True, metavar="RESULTS")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
 
     b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
     b.add_argument("--repeats", type=int, default=5)
