@@ -34,9 +34,9 @@ typedef struct {
     double x0, dist, v_max, t_acc, t_cruise, t_move;
 } Cycle;
 
-static Cycle default_cycle(void)
+static Cycle make_cycle(double v_max)
 {
-    Cycle c = {0.014, 0.022, 0.8e-3, 0.5, 0.0, 0.0};
+    Cycle c = {0.014, 0.022, v_max, 0.5, 0.0, 0.0};
     c.t_cruise = (c.dist - c.v_max * c.t_acc) / c.v_max;
     c.t_move = 2.0 * c.t_acc + c.t_cruise;
     return c;
@@ -76,6 +76,69 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+typedef struct {
+    fmi2SetupExperimentTYPE *SetupExperiment;
+    fmi2EnterInitializationModeTYPE *EnterInit;
+    fmi2ExitInitializationModeTYPE *ExitInit;
+    fmi2SetRealTYPE *SetReal;
+    fmi2GetRealTYPE *GetReal;
+    fmi2GetIntegerTYPE *GetInteger;
+    fmi2SetIntegerTYPE *SetInteger;
+    fmi2DoStepTYPE *DoStep;
+    fmi2ResetTYPE *Reset;
+} Api;
+
+/* Runs the cycle `repeats` times at step h; prints the median cost per
+ * doStep (or, with total, of the whole cycle) and the solver's counters. */
+static int run_cycle(const Api *f, fmi2Component c, const Cycle *cyc, double h, int repeats, double tol,
+                     int max_order, int total)
+{
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
+    const fmi2ValueReference out_vr[1] = {101};       /* F_a */
+    const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
+    const fmi2ValueReference order_vr = 302; /* solver.max_order */
+    const double t_end = 2.0 * cyc->t_move;
+    const long n = (long)(t_end / h + 0.5);
+    double *ns = malloc(sizeof(double) * (size_t)repeats);
+    int stats[4] = {0};
+    double fa = 0.0;
+    for (int r = 0; r < repeats; ++r) {
+        f->Reset(c);
+        f->SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
+        f->SetInteger(c, &order_vr, 1, &max_order);
+        f->EnterInit(c);
+        const double init[4] = {0.0, cyc->x0, 0.0, 0.0};
+        f->SetReal(c, in_vr, 4, init);
+        f->ExitInit(c);
+        const double t0 = now_ns();
+        for (long i = 0; i < n; ++i) {
+            const double t = (double)i * h;
+            double u[4];
+            cycle_state(cyc, t, &u[1], &u[2], &u[3], &u[0]);
+            f->SetReal(c, in_vr, 4, u);
+            if (f->DoStep(c, t, h, fmi2True) > fmi2Warning) {
+                fprintf(stderr, "fmi2DoStep failed at t = %g\n", t);
+                free(ns);
+                return 1;
+            }
+        }
+        ns[r] = now_ns() - t0;
+        f->GetReal(c, out_vr, 1, &fa);
+        f->GetInteger(c, stat_vr, 4, stats);
+    }
+    qsort(ns, (size_t)repeats, sizeof(double), cmp);
+    if (total)
+        printf("%10g %12ld %10.2f ms in all (min %.2f, max %.2f) %9.3f cvode/step %7.3f rhs/step %7.4f jac/step, "
+               "restarts %d\n", h, n, 1e-6 * ns[repeats / 2], 1e-6 * ns[0], 1e-6 * ns[repeats - 1],
+               stats[0] / (double)n, stats[1] / (double)n, stats[2] / (double)n, stats[3]);
+    else
+        printf("%10g %12ld %10.0f %10.0f %10.0f %12.3f %12.3f %12.4f   (restarts %d, F_a(end) %.6g N)\n", h, n,
+               ns[repeats / 2] / (double)n, ns[0] / (double)n, ns[repeats - 1] / (double)n, stats[0] / (double)n,
+               stats[1] / (double)n, stats[2] / (double)n, stats[3], fa);
+    free(ns);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -100,54 +163,20 @@ int main(int argc, char **argv)
         fprintf(stderr, "fmi2Instantiate failed (GUID?)\n");
         return 1;
     }
-    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
-    const fmi2ValueReference out_vr[1] = {101};       /* F_a */
-    const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
-    const Cycle cyc = default_cycle();
-    const double t_end = 2.0 * cyc.t_move;
-    const double steps[2] = {1e-3, 1e-2};
+    Api api = {fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2SetReal,
+               fmi2GetReal, fmi2GetInteger, fmi2SetInteger, fmi2DoStep, fmi2Reset};
+    const Cycle cyc = make_cycle(0.8e-3);
     printf("fmi2DoStep on the default work cycle (%.0f s, 4 kV, 14-36 mm, 0.8 mm/s), tolerance %g, "
-           "max order %d, median of %d runs\n", t_end, tol, max_order, repeats);
+           "max order %d, median of %d runs\n", 2.0 * cyc.t_move, tol, max_order, repeats);
     printf("%10s %12s %10s %10s %10s %12s %12s %12s\n", "step (s)", "doSteps", "ns/step", "min ns",
            "max ns", "cvode/step", "rhs/step", "jac/step");
-    for (int k = 0; k < 2; ++k) {
-        const double h = steps[k];
-        const long n = (long)(t_end / h + 0.5);
-        double *ns = malloc(sizeof(double) * (size_t)repeats);
-        int stats[4] = {0};
-        double sink = 0.0;
-        for (int r = 0; r < repeats; ++r) {
-            fmi2Reset(c);
-            fmi2SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
-            const fmi2ValueReference order_vr = 302; /* solver.max_order */
-            fmi2SetInteger(c, &order_vr, 1, &max_order);
-            fmi2EnterInitializationMode(c);
-            const double init[4] = {0.0, cyc.x0, 0.0, 0.0};
-            fmi2SetReal(c, in_vr, 4, init);
-            fmi2ExitInitializationMode(c);
-            const double t0 = now_ns();
-            for (long i = 0; i < n; ++i) {
-                const double t = (double)i * h;
-                double u[4];
-                cycle_state(&cyc, t, &u[1], &u[2], &u[3], &u[0]);
-                fmi2SetReal(c, in_vr, 4, u);
-                if (fmi2DoStep(c, t, h, fmi2True) > fmi2Warning) {
-                    fprintf(stderr, "fmi2DoStep failed at t = %g\n", t);
-                    return 1;
-                }
-            }
-            ns[r] = (now_ns() - t0) / (double)n;
-            double fa;
-            fmi2GetReal(c, out_vr, 1, &fa);
-            sink += fa;
-            fmi2GetInteger(c, stat_vr, 4, stats);
-        }
-        qsort(ns, (size_t)repeats, sizeof(double), cmp);
-        printf("%10g %12ld %10.0f %10.0f %10.0f %12.3f %12.3f %12.4f   (restarts %d, F_a(end) %.6g N)\n", h,
-               n, ns[repeats / 2], ns[0], ns[repeats - 1], stats[0] / (double)n, stats[1] / (double)n,
-               stats[2] / (double)n, stats[3], sink / repeats);
-        free(ns);
-    }
+    const double steps[2] = {1e-3, 1e-2};
+    for (int k = 0; k < 2; ++k)
+        if (run_cycle(&api, c, &cyc, steps[k], repeats, tol, max_order, 0)) return 1;
+    /* large steps: a 100 s work cycle (0.444 mm/s peak) at 0.1 s steps, in all */
+    const Cycle slow = make_cycle(0.022 / 49.5);
+    printf("a %.0f s work cycle (%.3f mm/s peak) at 0.1 s steps:\n", 2.0 * slow.t_move, 1e3 * slow.v_max);
+    if (run_cycle(&api, c, &slow, 0.1, repeats, tol, max_order, 1)) return 1;
     fmi2FreeInstance(c);
     dlclose(lib);
     return 0;

@@ -291,10 +291,13 @@ def evaluation_times(grid: np.ndarray, breakpoints: Iterable[float], dt: float) 
     bps = sorted(set(breakpoints))
     out = np.array(grid, dtype=float)
     for k, t in enumerate(out):
-        i = bisect.bisect_left(bps, t)
-        for j in (i - 1, i):
-            if 0 <= j < len(bps) and same_instant(bps[j], t, dt):
-                out[k] = max(bps[j], t)
+        # every breakpoint that is this instant, the latest wins: the profile
+        # is read after all of them
+        j = max(bisect.bisect_left(bps, t) - 1, 0)
+        while j < len(bps) and (bps[j] <= t or same_instant(bps[j], t, dt)):
+            if same_instant(bps[j], t, dt):
+                out[k] = max(out[k], bps[j])
+            j += 1
     return out
 
 

@@ -98,3 +98,11 @@ def test_grid_holds_every_breakpoint_and_snaps_rounding_twins():
     e = evaluation_times(g, v.breakpoints(), 0.01)
     k = int(np.argmin(np.abs(g - 28.0)))
     assert v.value(float(e[k])) == 4000.0 and v.value(float(g[k - 1])) == 0.0
+    # two breakpoints at the same instant (a switch at 3.0 and a ramp's end a hair later): the latest wins
+    m = MotionProfile(0.028, 1.0).ramp(0.022, 3e-3).hold(2.0)
+    assert m.breakpoints()[1] != 3.0
+    bps = m.breakpoints() + [3.0]
+    g = communication_grid(0.0, 5.0, 0.02, bps)
+    e = evaluation_times(g, bps, 0.02)
+    k = int(np.argmin(np.abs(g - 3.0)))
+    assert m.state(float(e[k])) == (0.022, 0.0, 0.0)
