@@ -80,6 +80,32 @@ def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
     return 1e6 * statistics.median(times) / (len(grid) - 1), len(grid) - 1
 
 
+def twin_versus_fmu(dt: float, repeats: int) -> tuple[float, float, float]:
+    """Wall time of the scipy twin and of the FMU (deasim loop) on the same
+    work cycle and grid, and their worst disagreement (fraction of range)."""
+    import json
+
+    from deasim.profiles import communication_grid
+    from deasim.reference import REFERENCE_DIR
+    from deasim.twin import Twin
+
+    params = json.loads((REFERENCE_DIR / "parameters.json").read_text())["values"]
+    motion, volts, _ = work_cycle_profiles()
+    grid = communication_grid(0.0, motion.end_time, dt, motion.breakpoints() + volts.breakpoints())
+    t_twin, t_fmu = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        tw = Twin(params).run(motion, volts, grid)
+        t_twin.append(time.perf_counter() - t0)
+    with Actuator(tolerance=1e-10) as act:
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            res = act.run(motion, volts, grid=grid)
+            t_fmu.append(time.perf_counter() - t0)
+    worst = max(float(np.max(np.abs(tw[n] - res[n]))) / max(float(np.ptp(res[n])), 1e-300) for n in tw)
+    return statistics.median(t_twin), statistics.median(t_fmu), worst
+
+
 def _silent(*args: object) -> None:
     """fmpy logger that drops the FMU's messages (the cycle's lost-tension warnings)."""
 
@@ -96,4 +122,8 @@ def main(args: argparse.Namespace) -> int:
     for dt in (1e-3, 1e-2):
         us, n = fmpy_simulate(dt, max(1, repeats // 2))
         print(f"  fmpy.simulate_fmu,                     dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
+    print("\n== Python twin (scipy solve_ivp, Radau, rtol 1e-11) against the FMU (tolerance 1e-10), same cycle, dt = 0.01 s")
+    t_twin, t_fmu, worst = twin_versus_fmu(0.01, max(1, min(repeats, 3)))
+    print(f"  twin {t_twin:.3f} s, FMU through deasim {t_fmu:.3f} s: the FMU is {t_twin / t_fmu:.0f} x faster;"
+          f" outputs agree to {worst:.2g} of their range")
     return 0
