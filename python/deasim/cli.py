@@ -218,6 +218,38 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_fit(args: argparse.Namespace) -> int:
+    from deasim.fit import FILM_KEYS, Measurement, fit_figures, fit_film
+
+    fixed: dict[str, Any] = {}
+    for p in args.param or []:
+        k, v = parse_param(p)
+        if k in FILM_KEYS:
+            raise UsageError(f"--param {k}: this constant is fitted; give only the geometry and fixed constants")
+        fixed[k] = v
+    elastic, relax = Measurement.read(args.elastic), Measurement.read(args.relaxation)
+    validate = [Measurement.read(v) for v in args.validate or []]
+    print(f"fitting {', '.join(FILM_KEYS)}\n  elastic step on {args.elastic}, relaxation on {args.relaxation}"
+          + (f", validating on {', '.join(args.validate)}" if validate else ""))
+    res = fit_film(elastic, relax, validate, fixed, fmu=args.fmu, starts=args.starts)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    res.to_json(out, fixed)
+    print(f"{'constant':>14} {'two-step':>12} {'refined':>12} {'std error':>10}")
+    for k in FILM_KEYS:
+        print(f"{k:>14} {res.two_step[k]:12.5g} {res.values[k]:12.5g} {res.std_errors[k]:10.3g}")
+    print("RMS error (N, % of the file's force range):")
+    for m in [elastic, relax] + validate:
+        two, ref = res.rms["two_step"][m.name], res.rms["refined"][m.name]
+        role = "validation" if m in validate else "fit"
+        print(f"  {m.name} ({role}): two-step {two['rms_N']:.4f} N ({two['rms_percent_of_range']:.2f} %), "
+              f"refined {ref['rms_N']:.4f} N ({ref['rms_percent_of_range']:.2f} %)")
+    print(f"fit took {res.seconds:.1f} s and {res.fmu_runs} FMU runs; wrote {out}")
+    for f in fit_figures(fixed, res, [elastic, relax] + validate, out.parent, args.fmu):
+        print(f"  figure {f}")
+    return 0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from deasim.bench import main as bench_main
 
@@ -277,6 +309,15 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", required=True, metavar="RESULTS")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep)
+
+    ft = sub.add_parser("fit", help="identify the film's constants from measured force data (seed eq. 40, refined)")
+    ft.add_argument("--elastic", required=True, metavar="FAST.csv", help="the fast (10 mm/s) ramp-hold test")
+    ft.add_argument("--relaxation", required=True, metavar="RAMPHOLD.csv", help="a slower ramp-hold test")
+    ft.add_argument("--validate", action="append", metavar="MORE.csv", help="a test to predict (repeatable)")
+    ft.add_argument("--param", action="append", metavar="NAME=VALUE", help="geometry or a fixed constant")
+    ft.add_argument("--starts", type=int, default=4, help="starts of the joint refinement (default 4)")
+    ft.add_argument("--out", required=True, metavar="FITTED.json")
+    ft.set_defaults(func=cmd_fit)
 
     b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
     b.add_argument("--repeats", type=int, default=5)

@@ -1,0 +1,370 @@
+"""Identification of the film's constants from measured force data (seed,
+"Fitting of the model constants", eq. 40), and a joint refinement through
+the FMU that removes the bias of the seed's two-step procedure.
+
+Input CSVs have the header time,x,V_B,F_f (SI: s, m, V, N), optionally i_B
+(A): a film specimen's force log with the frame disabled, as the seed's rig
+records it.  The seed's procedure: (1) the Ogden constants from the fast
+(10 mm/s) ramp treated as purely elastic, (2) the Prony constants by
+minimising the integral square error over the ramp-hold test with the Ogden
+constants fixed (eq. 40).  Then all eight constants together, on all the
+given data, through the FMU (the QLV history included), from several starts.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from deasim.actuator import Actuator, FMUError
+from deasim.profiles import MotionProfile, VoltageProfile
+
+FILM_KEYS = ("ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2",
+             "prony.c1", "prony.nu1", "prony.c2", "prony.nu2")
+EPS0 = 8.8541878128e-12
+
+
+@dataclass
+class Measurement:
+    name: str
+    t: np.ndarray
+    x: np.ndarray
+    V: np.ndarray
+    F: np.ndarray
+    i: np.ndarray | None = None
+
+    @classmethod
+    def read(cls, path: str | Path) -> "Measurement":
+        path = Path(path)
+        with open(path, newline="") as fh:
+            reader = csv.DictReader(fh)
+            need = ("time", "x", "V_B", "F_f")
+            if reader.fieldnames is None or any(n not in reader.fieldnames for n in need):
+                raise ValueError(f"{path}: the header must hold time,x,V_B,F_f (and optionally i_B); it is {reader.fieldnames}")
+            rows = list(reader)
+        if len(rows) < 10:
+            raise ValueError(f"{path}: {len(rows)} rows is too few to fit")
+        col = {n: np.array([float(r[n]) for r in rows]) for n in reader.fieldnames if n in need + ("i_B",)}
+        if np.any(np.diff(col["time"]) <= 0):
+            raise ValueError(f"{path}: time must increase strictly")
+        for n, v in col.items():
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"{path}: column {n} has non-finite values")
+        return cls(path.stem, col["time"], col["x"], col["V_B"], col["F_f"], col.get("i_B"))
+
+    def write(self, path: str | Path) -> Path:
+        path = Path(path)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["time", "x", "V_B", "F_f"] + (["i_B"] if self.i is not None else []))
+            for k in range(self.t.size):
+                w.writerow([repr(float(self.t[k])), repr(float(self.x[k])), repr(float(self.V[k])), repr(float(self.F[k]))]
+                           + ([repr(float(self.i[k]))] if self.i is not None else []))
+        return path
+
+    def thinned(self, every: int) -> "Measurement":
+        sl = slice(None, None, max(1, every))
+        idx = np.arange(self.t.size)[sl]
+        if idx[-1] != self.t.size - 1:
+            idx = np.append(idx, self.t.size - 1)
+        return Measurement(self.name, self.t[idx], self.x[idx], self.V[idx], self.F[idx],
+                           None if self.i is None else self.i[idx])
+
+
+def profiles_of(m: Measurement) -> tuple[MotionProfile, VoltageProfile]:
+    motion = MotionProfile.from_samples(m.t, m.x)
+    volts = VoltageProfile(float(m.V[0]))
+    for k in range(1, m.t.size):
+        if m.V[k] != m.V[k - 1]:
+            volts.set(float(m.t[k]), float(m.V[k]))
+    return motion, volts
+
+
+class Simulator:
+    """Runs measurements through the FMU with trial constants; counts runs."""
+
+    def __init__(self, fixed: dict[str, Any], fmu: str | Path | None = None, tolerance: float = 1e-9) -> None:
+        self.fixed = {"frame.enabled": False, **fixed}
+        self.act = Actuator(fmu, tolerance=tolerance)
+        self.runs = 0
+
+    def force(self, m: Measurement, film: dict[str, float]) -> np.ndarray:
+        motion, volts = profiles_of(m)
+        self.act.params = {}
+        self.act.set_params({**self.fixed, **film})
+        self.runs += 1
+        res = self.act.run(motion, volts, grid=m.t, outputs=["F_f"])
+        return res["F_f"]
+
+    def close(self) -> None:
+        self.act.close()
+
+
+# -- parameters in an unconstrained space that keeps the model physical --------------
+# mu_p, alpha_p > 0 (each Ogden term increasing: a stable elastic response), nu_i > 0,
+# c_i >= 0 with c1 + c2 < 1 (c0 > 0), nu1 > nu2 (branch 1 the faster, no label swap)
+
+
+def to_z(p: dict[str, float]) -> np.ndarray:
+    c1, c2 = p["prony.c1"], p["prony.c2"]
+    ct = min(max(c1 + c2, 1e-9), 1 - 1e-9)
+    share = min(max(c1 / max(c1 + c2, 1e-12), 1e-9), 1 - 1e-9)
+    return np.array([math.log(p["ogden.mu1"]), math.log(p["ogden.alpha1"]), math.log(p["ogden.mu2"]),
+                     math.log(p["ogden.alpha2"]), _logit(ct), _logit(share), math.log(p["prony.nu1"]),
+                     math.log(p["prony.nu1"] / p["prony.nu2"])])
+
+
+def from_z(z: np.ndarray) -> dict[str, float]:
+    ct, share = _sig(z[4]), _sig(z[5])
+    nu1 = math.exp(z[6])
+    return {"ogden.mu1": math.exp(z[0]), "ogden.alpha1": math.exp(z[1]), "ogden.mu2": math.exp(z[2]),
+            "ogden.alpha2": math.exp(z[3]), "prony.c1": ct * share, "prony.c2": ct * (1 - share),
+            "prony.nu1": nu1, "prony.nu2": nu1 / math.exp(z[7])}
+
+
+Z_BOUNDS = (np.array([math.log(1e-2), math.log(0.05), math.log(1e-6), math.log(0.05), -12, -12, math.log(1e-3), 1e-3]),
+            np.array([math.log(1e8), math.log(30.0), math.log(1e8), math.log(30.0), 12, 12, math.log(1e3), math.log(1e5)]))
+
+
+def _logit(u: float) -> float:
+    return math.log(u / (1 - u))
+
+
+def _sig(v: float) -> float:
+    return 1 / (1 + math.exp(-v))
+
+
+# -- step 1 of the seed: the fast ramp as a purely elastic response ---------------------
+
+
+def elastic_fit(m: Measurement, geom: dict[str, float], starts: int = 6, seed: int = 0) -> dict[str, float]:
+    """Ogden constants from the loading part of the fast ramp, taken as the
+    instantaneous response F = z'y'/lambda sigma_e(lambda) + F_em (eq. 13, 23)."""
+    up = np.flatnonzero(np.diff(m.x) > 0)
+    if up.size < 5:
+        raise ValueError(f"{m.name}: no loading ramp (x increasing) to fit the elastic response on")
+    k0, k1 = up[0], up[-1] + 1
+    end = k0 + int(np.argmax(m.x[k0:k1 + 1]))
+    sel = slice(k0, end + 1)
+    x, F, V = m.x[sel], m.F[sel], m.V[sel]
+    lam = x / geom["film.x_ref"]
+    lp = geom["film.lambda_p"]
+    area = geom["film.z_ref"] * geom["film.y_ref"] / lam
+    eps = EPS0 * geom["film.eps_r"]
+    k = geom["elec.R_L"] / (geom["elec.R_E"] + geom["elec.R_L"])
+    z = geom["film.z_ref"] / (lam * lp)
+    F_em = -eps * (k * V / z) ** 2 * area  # quasi-static charge
+    target = (F - F_em) / area  # the elastic stress the ramp is taken to show
+
+    def resid(w: np.ndarray) -> np.ndarray:
+        mu1, a1, mu2, a2 = np.exp(w)
+        s = mu1 * (lam**a1 - (lam * lp) ** -a1) + mu2 * (lam**a2 - (lam * lp) ** -a2)
+        return (s - target) / np.ptp(target)
+
+    rng = np.random.default_rng(seed)
+    best = None
+    for j in range(starts):
+        w0 = np.log([1e5, 2.0, 10.0, 6.0]) + (0 if j == 0 else rng.normal(0, [1.0, 0.3, 2.0, 0.3]))
+        r = least_squares(resid, w0, bounds=(Z_BOUNDS[0][:4], Z_BOUNDS[1][:4]), x_scale="jac")
+        if best is None or r.cost < best.cost:
+            best = r
+    mu1, a1, mu2, a2 = np.exp(best.x)
+    return {"ogden.mu1": float(mu1), "ogden.alpha1": float(a1), "ogden.mu2": float(mu2), "ogden.alpha2": float(a2)}
+
+
+# -- the fit --------------------------------------------------------------------------
+
+_JOB: dict[str, Any] = {}  # what a forked start needs (set by fit_film before the pool forks)
+
+
+def joint_residuals(sim: Simulator, data: Sequence[Measurement], z: np.ndarray) -> np.ndarray:
+    """Force errors of every file, each normalised by its range and length
+    (so each test weighs the same: the integral square error of eq. 40 per test)."""
+    p = from_z(z)
+    parts = []
+    for m in data:
+        try:
+            parts.append((sim.force(m, p) - m.F) / (np.ptp(m.F) * math.sqrt(m.t.size)))
+        except FMUError:
+            parts.append(np.full(m.t.size, 1e3))
+    return np.concatenate(parts)
+
+
+def _refine_from(z0: np.ndarray) -> tuple[np.ndarray, float, int, int]:
+    sim = Simulator(_JOB["fixed"], _JOB["fmu"])
+    try:
+        r = least_squares(lambda z: joint_residuals(sim, _JOB["data"], z), z0, bounds=Z_BOUNDS, x_scale="jac",
+                          max_nfev=40, xtol=1e-10, ftol=1e-10, diff_step=1e-4)
+        return r.x, float(r.cost), int(r.nfev), sim.runs
+    finally:
+        sim.close()
+
+
+def _polish(sim: Simulator, data: Sequence[Measurement], z0: np.ndarray) -> Any:
+    """The best start carried on to convergence."""
+    return least_squares(lambda z: joint_residuals(sim, data, z), z0, bounds=Z_BOUNDS, x_scale="jac", max_nfev=120,
+                         xtol=1e-12, ftol=1e-12, diff_step=1e-4)
+
+
+@dataclass
+class FitResult:
+    values: dict[str, float]
+    two_step: dict[str, float]
+    std_errors: dict[str, float]
+    correlation: list[list[float]]
+    rms: dict[str, dict[str, float]] = field(default_factory=dict)
+    seconds: float = 0.0
+    fmu_runs: int = 0
+    starts: list[dict[str, Any]] = field(default_factory=list)
+
+    def to_json(self, path: str | Path, fixed: dict[str, Any]) -> Path:
+        doc = {
+            "about": "Film constants identified by deasim fit from measured force data (seed eq. 40, then a joint "
+                     "refinement of all eight constants through the FMU). 'values' uses the FMU's parameter names.",
+            "values": {**{k: v for k, v in fixed.items() if k != "frame.enabled"}, **self.values},
+            "fit": {"two_step": self.two_step, "standard_errors": self.std_errors,
+                    "correlation": {"order": list(FILM_KEYS), "matrix": self.correlation},
+                    "rms": self.rms, "seconds": self.seconds, "fmu_runs": self.fmu_runs, "starts": self.starts},
+        }
+        path = Path(path)
+        path.write_text(json.dumps(doc, indent=2) + "\n")
+        return path
+
+
+def rms_report(sim: Simulator, film: dict[str, float], data: Sequence[Measurement]) -> dict[str, dict[str, float]]:
+    out = {}
+    for m in data:
+        F = sim.force(m, film)
+        rms = float(np.sqrt(np.mean((F - m.F) ** 2)))
+        out[m.name] = {"rms_N": rms, "rms_percent_of_range": 100 * rms / float(np.ptp(m.F))}
+    return out
+
+
+def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[Measurement] = (),
+             fixed: dict[str, Any] | None = None, fmu: str | Path | None = None, starts: int = 4, seed: int = 0,
+             thin_to_hz: float = 5.0) -> FitResult:
+    """The seed's two steps, then the joint refinement; RMS errors on every file."""
+    t_start = time.perf_counter()
+    fixed = dict(fixed or {})
+    sim = Simulator(fixed, fmu)
+    try:
+        geom = {n: float(sim.act.parameter_value(n)) if n not in fixed else float(fixed[n])
+                for n in ("film.x_ref", "film.y_ref", "film.z_ref", "film.lambda_p", "film.eps_r", "elec.R_E", "elec.R_L")}
+        fit_data = [elastic, relaxation]
+
+        def thin(m: Measurement) -> Measurement:
+            rate = 1.0 / float(np.median(np.diff(m.t)))
+            return m.thinned(int(max(1, round(rate / thin_to_hz))))
+
+        thin_data = [thin(m) for m in fit_data]
+
+        # seed step 1: Ogden from the fast ramp as if elastic
+        ogden = elastic_fit(elastic, geom, seed=seed)
+        # seed step 2: Prony by eq. (40) on the ramp-hold test, Ogden fixed
+        rh = thin(relaxation)
+
+        def resid_prony(w: np.ndarray) -> np.ndarray:
+            p = from_z(np.concatenate([to_z({**ogden, "prony.c1": 0.3, "prony.c2": 0.3, "prony.nu1": 1.0,
+                                             "prony.nu2": 0.1})[:4], w]))
+            try:
+                return (sim.force(rh, p) - rh.F) / np.ptp(rh.F)
+            except FMUError:
+                return np.full(rh.t.size, 1e3)
+
+        w0 = to_z({**ogden, "prony.c1": 0.4, "prony.c2": 0.3, "prony.nu1": 1.0, "prony.nu2": 0.05})[4:]
+        # finite-difference steps well above the solver's noise (tolerance 1e-9)
+        r2 = least_squares(resid_prony, w0, bounds=(Z_BOUNDS[0][4:], Z_BOUNDS[1][4:]), x_scale="jac", max_nfev=60,
+                           diff_step=1e-4)
+        two_step = from_z(np.concatenate([to_z({**ogden, "prony.c1": 0.3, "prony.c2": 0.3, "prony.nu1": 1.0,
+                                                "prony.nu2": 0.1})[:4], r2.x]))
+
+        # joint refinement of all eight through the FMU, on all the fit data, from
+        # several starts (the seed's result and perturbations of it), two at a
+        # time on the machine's cores
+        rng = np.random.default_rng(seed)
+        z_two = np.clip(to_z(two_step), Z_BOUNDS[0] + 1e-9, Z_BOUNDS[1] - 1e-9)
+        z_starts = [z_two] + [np.clip(z_two + rng.normal(0, 0.25, z_two.size), Z_BOUNDS[0] + 1e-9, Z_BOUNDS[1] - 1e-9)
+                              for _ in range(starts - 1)]
+        _JOB.update(fixed=fixed, fmu=fmu, data=thin_data)
+        import multiprocessing as mp
+
+        workers = max(1, min(len(z_starts), mp.cpu_count() or 1))
+        if workers > 1:
+            with mp.get_context("fork").Pool(workers) as pool:
+                results = pool.map(_refine_from, z_starts)
+        else:
+            results = [_refine_from(z) for z in z_starts]
+        tried = [{"start": j, "cost": r[1], "nfev": r[2]} for j, r in enumerate(results)]
+        runs_elsewhere = sum(r[3] for r in results)
+        j_best = int(np.argmin([r[1] for r in results]))
+        best = _polish(sim, thin_data, results[j_best][0])
+        values = from_z(best.x)
+
+        # standard errors: s^2 (J^T J)^-1 in z, mapped to the constants (delta method)
+        J = best.jac
+        n_res, n_par = J.shape
+        s2 = 2 * best.cost / max(n_res - n_par, 1)
+        try:
+            cov_z = s2 * np.linalg.inv(J.T @ J)
+        except np.linalg.LinAlgError:
+            cov_z = np.full((n_par, n_par), np.nan)
+        D = np.empty((n_par, n_par))
+        base = np.array([values[k] for k in FILM_KEYS])
+        for a in range(n_par):
+            dz = np.zeros(n_par)
+            dz[a] = 1e-6
+            D[:, a] = (np.array([from_z(best.x + dz)[k] for k in FILM_KEYS]) - base) / 1e-6
+        cov = D @ cov_z @ D.T
+        # scale back: residuals were divided by range*sqrt(n); the fit's s2 carries that scale
+        se = np.sqrt(np.maximum(np.diag(cov), 0))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            corr = cov / np.outer(se, se)
+        rms = {}
+        for label, film in (("two_step", two_step), ("refined", values)):
+            rms[label] = rms_report(sim, film, list(fit_data) + list(validate))
+        return FitResult(values, two_step, dict(zip(FILM_KEYS, map(float, se))),
+                         [[float(v) for v in row] for row in corr], rms, time.perf_counter() - t_start,
+                         sim.runs + runs_elsewhere, tried)
+    finally:
+        sim.close()
+
+
+def fit_figures(sim_fixed: dict[str, Any], result: FitResult, data: Sequence[Measurement], folder: Path,
+                fmu: str | Path | None = None) -> list[Path]:
+    """Data against the refined model (and the seed's two-step) for each file."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    sim = Simulator(sim_fixed, fmu)
+    paths = []
+    try:
+        for m in data:
+            fig, ax = plt.subplots(figsize=(8, 4.5))
+            ax.plot(m.t, m.F, ".", ms=2, color="0.6", label="data")
+            ax.plot(m.t, sim.force(m, result.two_step), color="C1", label="seed two-step fit")
+            ax.plot(m.t, sim.force(m, result.values), color="C0", label="refined fit")
+            r = result.rms["refined"].get(m.name, {})
+            ax.set(xlabel="time t (s)", ylabel="film force F_f (N)",
+                   title=f"{m.name}: refined RMS {r.get('rms_N', float('nan')):.4f} N "
+                         f"({r.get('rms_percent_of_range', float('nan')):.2f} % of range)")
+            ax.legend()
+            ax.grid(alpha=0.3)
+            fig.tight_layout()
+            p = folder / f"fit_{m.name}.png"
+            fig.savefig(p, dpi=110)
+            plt.close(fig)
+            paths.append(p)
+    finally:
+        sim.close()
+    return paths
