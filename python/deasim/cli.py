@@ -236,8 +236,9 @@ def cmd_fit(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     res.to_json(out, fixed)
     print(f"{'constant':>14} {'two-step':>12} {'refined':>12} {'std error':>10}")
-    for k in FILM_KEYS:
-        print(f"{k:>14} {res.two_step[k]:12.5g} {res.values[k]:12.5g} {res.std_errors[k]:10.3g}")
+    for k in res.std_errors:
+        two = res.two_step.get(k, float(fixed.get(k, float("nan"))))
+        print(f"{k:>14} {two:12.5g} {res.values[k]:12.5g} {res.std_errors[k]:10.3g}")
     print("RMS error (N, % of the file's force range):")
     for m in [elastic, relax] + validate:
         two, ref = res.rms["two_step"][m.name], res.rms["refined"][m.name]

@@ -29,6 +29,9 @@ from deasim.profiles import MotionProfile, VoltageProfile
 
 FILM_KEYS = ("ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2",
              "prony.c1", "prony.nu1", "prony.c2", "prony.nu2")
+# fitted too when a file has a current column i_B (log-parametrised, positive)
+ELEC_KEYS = ("film.eps_r", "elec.R_E", "elec.R_L")
+ELEC_BOUNDS = (np.log([1.0, 1.0, 1e6]), np.log([100.0, 1e9, 1e16]))
 EPS0 = 8.8541878128e-12
 
 
@@ -97,12 +100,15 @@ class Simulator:
         self.runs = 0
 
     def force(self, m: Measurement, film: dict[str, float]) -> np.ndarray:
+        return self.force_and_current(m, film)[0]
+
+    def force_and_current(self, m: Measurement, film: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
         motion, volts = profiles_of(m)
         self.act.params = {}
         self.act.set_params({**self.fixed, **film})
         self.runs += 1
-        res = self.act.run(motion, volts, grid=m.t, outputs=["F_f"])
-        return res["F_f"]
+        res = self.act.run(motion, volts, grid=m.t, outputs=["F_f", "i_B"])
+        return res["F_f"], res["i_B"]
 
     def close(self) -> None:
         self.act.close()
@@ -185,32 +191,46 @@ def elastic_fit(m: Measurement, geom: dict[str, float], starts: int = 6, seed: i
 _JOB: dict[str, Any] = {}  # what a forked start needs (set by fit_film before the pool forks)
 
 
+def params_of(z: np.ndarray) -> dict[str, float]:
+    """Constants from the search vector: the eight film constants, then (when
+    the data hold currents) log eps_r, log R_E, log R_L."""
+    p = from_z(z[:8])
+    if z.size > 8:
+        p.update({k: float(math.exp(v)) for k, v in zip(ELEC_KEYS, z[8:])})
+    return p
+
+
 def joint_residuals(sim: Simulator, data: Sequence[Measurement], z: np.ndarray) -> np.ndarray:
     """Force errors of every file, each normalised by its range and length
-    (so each test weighs the same: the integral square error of eq. 40 per test)."""
-    p = from_z(z)
+    (so each test weighs the same: the integral square error of eq. 40 per
+    test); with a current column, its errors likewise."""
+    p = params_of(z)
     parts = []
     for m in data:
+        n_i = m.t.size if (m.i is not None and z.size > 8) else 0
         try:
-            parts.append((sim.force(m, p) - m.F) / (np.ptp(m.F) * math.sqrt(m.t.size)))
+            F, i = sim.force_and_current(m, p)
+            parts.append((F - m.F) / (np.ptp(m.F) * math.sqrt(m.t.size)))
+            if n_i:
+                parts.append((i - m.i) / (max(float(np.ptp(m.i)), 1e-30) * math.sqrt(n_i)))
         except FMUError:
-            parts.append(np.full(m.t.size, 1e3))
+            parts.append(np.full(m.t.size + n_i, 1e3))
     return np.concatenate(parts)
 
 
 def _refine_from(z0: np.ndarray) -> tuple[np.ndarray, float, int, int]:
     sim = Simulator(_JOB["fixed"], _JOB["fmu"])
     try:
-        r = least_squares(lambda z: joint_residuals(sim, _JOB["data"], z), z0, bounds=Z_BOUNDS, x_scale="jac",
+        r = least_squares(lambda z: joint_residuals(sim, _JOB["data"], z), z0, bounds=_JOB["bounds"], x_scale="jac",
                           max_nfev=40, xtol=1e-10, ftol=1e-10, diff_step=1e-4)
         return r.x, float(r.cost), int(r.nfev), sim.runs
     finally:
         sim.close()
 
 
-def _polish(sim: Simulator, data: Sequence[Measurement], z0: np.ndarray) -> Any:
+def _polish(sim: Simulator, data: Sequence[Measurement], z0: np.ndarray, bounds: Any) -> Any:
     """The best start carried on to convergence."""
-    return least_squares(lambda z: joint_residuals(sim, data, z), z0, bounds=Z_BOUNDS, x_scale="jac", max_nfev=120,
+    return least_squares(lambda z: joint_residuals(sim, data, z), z0, bounds=bounds, x_scale="jac", max_nfev=120,
                          xtol=1e-12, ftol=1e-12, diff_step=1e-4)
 
 
@@ -231,7 +251,7 @@ class FitResult:
                      "refinement of all eight constants through the FMU). 'values' uses the FMU's parameter names.",
             "values": {**{k: v for k, v in fixed.items() if k != "frame.enabled"}, **self.values},
             "fit": {"two_step": self.two_step, "standard_errors": self.std_errors,
-                    "correlation": {"order": list(FILM_KEYS), "matrix": self.correlation},
+                    "correlation": {"order": list(self.std_errors), "matrix": self.correlation},
                     "rms": self.rms, "seconds": self.seconds, "fmu_runs": self.fmu_runs, "starts": self.starts},
         }
         path = Path(path)
@@ -290,10 +310,16 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         # several starts (the seed's result and perturbations of it), two at a
         # time on the machine's cores
         rng = np.random.default_rng(seed)
-        z_two = np.clip(to_z(two_step), Z_BOUNDS[0] + 1e-9, Z_BOUNDS[1] - 1e-9)
-        z_starts = [z_two] + [np.clip(z_two + rng.normal(0, 0.25, z_two.size), Z_BOUNDS[0] + 1e-9, Z_BOUNDS[1] - 1e-9)
+        with_current = any(m.i is not None for m in fit_data)
+        lo, hi = Z_BOUNDS
+        z_two = to_z(two_step)
+        if with_current:  # the electrical constants join, from their given (or default) values
+            lo, hi = np.concatenate([lo, ELEC_BOUNDS[0]]), np.concatenate([hi, ELEC_BOUNDS[1]])
+            z_two = np.concatenate([z_two, np.log([geom[k] for k in ELEC_KEYS])])
+        z_two = np.clip(z_two, lo + 1e-9, hi - 1e-9)
+        z_starts = [z_two] + [np.clip(z_two + rng.normal(0, 0.25, z_two.size), lo + 1e-9, hi - 1e-9)
                               for _ in range(starts - 1)]
-        _JOB.update(fixed=fixed, fmu=fmu, data=thin_data)
+        _JOB.update(fixed=fixed, fmu=fmu, data=thin_data, bounds=(lo, hi))
         import multiprocessing as mp
 
         workers = max(1, min(len(z_starts), mp.cpu_count() or 1))
@@ -305,8 +331,9 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         tried = [{"start": j, "cost": r[1], "nfev": r[2]} for j, r in enumerate(results)]
         runs_elsewhere = sum(r[3] for r in results)
         j_best = int(np.argmin([r[1] for r in results]))
-        best = _polish(sim, thin_data, results[j_best][0])
-        values = from_z(best.x)
+        best = _polish(sim, thin_data, results[j_best][0], (lo, hi))
+        values = params_of(best.x)
+        keys = FILM_KEYS + (ELEC_KEYS if with_current else ())
 
         # standard errors: s^2 (J^T J)^-1 in z, mapped to the constants (delta method)
         J = best.jac
@@ -317,11 +344,11 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         except np.linalg.LinAlgError:
             cov_z = np.full((n_par, n_par), np.nan)
         D = np.empty((n_par, n_par))
-        base = np.array([values[k] for k in FILM_KEYS])
+        base = np.array([values[k] for k in keys])
         for a in range(n_par):
             dz = np.zeros(n_par)
             dz[a] = 1e-6
-            D[:, a] = (np.array([from_z(best.x + dz)[k] for k in FILM_KEYS]) - base) / 1e-6
+            D[:, a] = (np.array([params_of(best.x + dz)[k] for k in keys]) - base) / 1e-6
         cov = D @ cov_z @ D.T
         # scale back: residuals were divided by range*sqrt(n); the fit's s2 carries that scale
         se = np.sqrt(np.maximum(np.diag(cov), 0))
@@ -330,7 +357,7 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         rms = {}
         for label, film in (("two_step", two_step), ("refined", values)):
             rms[label] = rms_report(sim, film, list(fit_data) + list(validate))
-        return FitResult(values, two_step, dict(zip(FILM_KEYS, map(float, se))),
+        return FitResult(values, two_step, dict(zip(keys, map(float, se))),
                          [[float(v) for v in row] for row in corr], rms, time.perf_counter() - t_start,
                          sim.runs + runs_elsewhere, tried)
     finally:

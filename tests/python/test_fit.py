@@ -99,3 +99,26 @@ def test_fitted_json_is_a_parameters_file_with_errors_and_correlation(acceptance
     r = subprocess.run([sys.executable, "-m", "deasim", "--fmu", str(fmu_path), "run", "thrust", "--params", str(out),
                         "--out", str(tmp_path), "--quiet"], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
+
+
+def test_with_voltage_and_current_the_electrical_constants_are_fitted_too(fmu_path):
+    """Data at 4 kV with a current column: the Maxwell force is part of the model
+    and eps_r, R_L (and R_E, weakly) are identified alongside the film."""
+    from deasim.fit import fit_film
+
+    true_elec = {"film.eps_r": 4.0, "elec.R_E": 1e5, "elec.R_L": 5e10}
+    rng = np.random.default_rng(5)
+    data = []
+    for s in (10, 1):
+        motion = ramp_hold_motion(s * MM)
+        t = np.arange(0.0, motion.end_time, 0.02)
+        with Actuator(fmu_path, tolerance=1e-10, **{"frame.enabled": False}, **TRUE, **true_elec) as act:
+            r = act.run(motion, VoltageProfile(4000.0), grid=t, outputs=["F_f", "i_B"])
+        x = np.array([motion.state(float(tt))[0] for tt in t])
+        data.append(Measurement(f"v{s}", t, x, np.full(t.size, 4000.0), r["F_f"] + rng.normal(0, 0.05, t.size),
+                                r["i_B"] * (1 + rng.normal(0, 0.002, t.size))))
+    res = fit_film(data[0], data[1], fmu=fmu_path, starts=2)
+    assert set(res.std_errors) == set(FILM_KEYS) | {"film.eps_r", "elec.R_E", "elec.R_L"}
+    assert res.values["film.eps_r"] == pytest.approx(4.0, rel=0.02)
+    assert res.values["elec.R_L"] == pytest.approx(5e10, rel=0.05)
+    assert res.rms["refined"]["v1"]["rms_percent_of_range"] < res.rms["two_step"]["v1"]["rms_percent_of_range"]
