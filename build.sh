@@ -80,7 +80,7 @@ test)
         tests/python/test_call_sequences.py tests/python/test_instances.py
     ;;
 bench)
-    "$PY" -m deasim bench
+    "$PY" -m deasim bench --fit
     ;;
 *)
     say "usage: $0 [build|demo|test|bench]"; exit 2

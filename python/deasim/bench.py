@@ -106,6 +106,29 @@ def twin_versus_fmu(dt: float, repeats: int) -> tuple[float, float, float]:
     return statistics.median(t_twin), statistics.median(t_fmu), worst
 
 
+def fit_benchmark() -> None:
+    """The acceptance-size fit of issue 5: ramp-hold tests at 10 and 1 mm/s to
+    fit, 50 Hz, noise 0.05 N; prints the time and the number of FMU runs."""
+    from deasim.fit import Measurement, fit_film
+    from deasim.profiles import VoltageProfile
+    from deasim.scenarios import MM, ramp_hold_motion
+
+    true = {"ogden.mu1": 90000.0, "ogden.alpha1": 1.9, "ogden.mu2": 10.0, "ogden.alpha2": 6.2,
+            "prony.c1": 0.35, "prony.nu1": 1.0, "prony.c2": 0.42, "prony.nu2": 0.1}
+    rng = np.random.default_rng(2026)
+    data = []
+    for s in (10, 1):
+        motion = ramp_hold_motion(s * MM)
+        t = np.arange(0.0, motion.end_time, 0.02)
+        with Actuator(tolerance=1e-10, **{"frame.enabled": False}, **true) as act:
+            F = act.run(motion, VoltageProfile(0.0), grid=t, outputs=["F_f"])["F_f"]
+        x = np.array([motion.state(float(tt))[0] for tt in t])
+        data.append(Measurement(f"rh{s}", t, x, np.zeros(t.size), F + rng.normal(0, 0.05, t.size)))
+    res = fit_film(data[0], data[1])
+    print(f"  fit of 8 constants on 2 ramp-hold tests ({sum(m.t.size for m in data)} samples): {res.seconds:.1f} s, "
+          f"{res.fmu_runs} FMU runs ({1e3 * res.seconds / res.fmu_runs:.1f} ms per run on 2 cores)")
+
+
 def _silent(*args: object) -> None:
     """fmpy logger that drops the FMU's messages (the cycle's lost-tension warnings)."""
 
@@ -126,4 +149,7 @@ def main(args: argparse.Namespace) -> int:
     t_twin, t_fmu, worst = twin_versus_fmu(0.01, max(1, min(repeats, 3)))
     print(f"  twin {t_twin:.3f} s, FMU through deasim {t_fmu:.3f} s: the FMU is {t_twin / t_fmu:.0f} x faster;"
           f" outputs agree to {worst:.2g} of their range")
+    if getattr(args, "fit", False):
+        print("\n== film identification (python -m deasim fit) at the acceptance size")
+        fit_benchmark()
     return 0

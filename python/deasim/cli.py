@@ -214,6 +214,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     rows, wall = sweep(args.spec, args.out, args.scheduler, args.workers, args.fmu, progress=not args.quiet)
     print(describe(spec, rows))
     print(f"wall time {wall:.2f} s for {len(rows)} runs ({wall / max(len(rows), 1) * 1e3:.1f} ms per run)")
+    if args.speedup:
+        one_rows, one = sweep(args.spec, Path(args.out) / "one-worker", None, 1, args.fmu, progress=not args.quiet)
+        same = all(a.get(k) == b.get(k) or (isinstance(a.get(k), float) and math.isnan(a[k]) and math.isnan(b[k]))
+                   for a, b in zip(rows, one_rows) for k in a if k != "worker_pid")
+        print(f"with 1 worker: {one:.2f} s; speed-up {one / wall:.2f} with "
+              f"{args.workers or __import__('os').cpu_count()} workers; results identical: {same}")
     print(f"results in {Path(args.out).resolve()}: results.csv, results.parquet, one figure per varied parameter")
     return 0
 
@@ -309,6 +315,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core)")
     sw.add_argument("--out", required=True, metavar="RESULTS")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.add_argument("--speedup", action="store_true", help="run again with 1 worker and print the speed-up")
     sw.set_defaults(func=cmd_sweep)
 
     ft = sub.add_parser("fit", help="identify the film's constants from measured force data (seed eq. 40, refined)")
@@ -322,6 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
     b.add_argument("--repeats", type=int, default=5)
+    b.add_argument("--fit", action="store_true", help="also time a whole fit of the acceptance size")
     b.set_defaults(func=cmd_bench)
     return p
 

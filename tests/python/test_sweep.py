@@ -114,3 +114,11 @@ def test_showcase_spec_is_valid():
     spec = Spec.load(Path(__file__).resolve().parents[2] / "examples" / "sweep-hinge-spread.json")
     assert spec.samples == 500 and set(spec.vary) == {"frame.K1", "frame.K2", "frame.K3"}
     assert spec.params["frame.enabled"] is True and "frame.K3" in spec.params
+
+
+def test_an_existing_scheduler_is_used_by_address(spec, serial, fmu_path):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
+        rows = run_dask(spec, scheduler=cluster.scheduler_address, fmu=fmu_path)
+    assert all(same(a, b) for a, b in zip(strip(rows), serial))
