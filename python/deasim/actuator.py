@@ -7,7 +7,6 @@ import difflib
 import json
 import math
 import shutil
-import tempfile
 import weakref
 from dataclasses import dataclass, field
 from pathlib import Path

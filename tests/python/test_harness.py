@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,8 +13,8 @@ from fmpy.util import read_csv
 
 from deasim import Actuator, FMUError, MotionProfile, VoltageProfile
 from deasim.cli import main as cli_main
-from deasim.reference import REFERENCE_DIR, check_all, write_crosscheck
-from deasim.scenarios import MM, SCENARIOS, band_over, phase, work_cycle_profiles
+from deasim.reference import REFERENCE_DIR, check_all, read_reference, write_crosscheck
+from deasim.scenarios import MM, SCENARIOS, band_over, work_cycle_profiles
 
 PARAMS = REFERENCE_DIR / "parameters.json"
 
@@ -109,7 +107,7 @@ def test_scenario_runs_writes_its_files_and_summary_matches_its_csv(name, tmp_pa
     summary = json.loads((out / f"{name}_summary.json").read_text())
     pngs = sorted(out.glob("*.png"))
     assert pngs and all(p.stat().st_size > 10_000 for p in pngs)
-    runs = read_runs(csv_path)
+    runs = read_reference(csv_path)  # the same run,column layout as the references
     if name == "thrust":
         r = runs["thrust"]
         t_open = float(r["time"][np.argmax(r["x"])])
@@ -131,18 +129,6 @@ def test_scenario_runs_writes_its_files_and_summary_matches_its_csv(name, tmp_pa
         for fitted, model in zip(s["force_relaxation_time_constants_fitted_s"], s["prony_time_constants_s"]):
             assert fitted == pytest.approx(model, rel=1e-3)
         assert s["current_spike_after_jump_A"] == pytest.approx(s["current_spike_after_jump_model_A"], rel=1e-3)
-
-
-def read_runs(path: Path) -> dict[str, dict[str, np.ndarray]]:
-    runs: dict[str, dict[str, list[float]]] = {}
-    with open(path, newline="") as fh:
-        reader = csv.reader(fh)
-        header = next(reader)
-        for row in reader:
-            cols = runs.setdefault(row[0], {n: [] for n in header[1:]})
-            for n, v in zip(header[1:], row[1:]):
-                cols[n].append(float(v))
-    return {k: {n: np.array(v) for n, v in c.items()} for k, c in runs.items()}
 
 
 def test_work_cycle_actuation_force_falls_with_speed(act):
