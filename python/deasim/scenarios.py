@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -100,8 +101,6 @@ def widest_range_within(x: np.ndarray, f: np.ndarray, band: float) -> tuple[floa
     xs, fs = x[order], f[order]
     best = (float(xs[0]), float(xs[0]))
     j = 0
-    from collections import deque
-
     hi: deque[int] = deque()
     lo: deque[int] = deque()
     for i in range(len(xs)):
