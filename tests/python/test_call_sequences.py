@@ -9,6 +9,7 @@ crash, and no output may ever be NaN."""
 from __future__ import annotations
 
 import math
+import os
 
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
@@ -146,6 +147,9 @@ class FMICalls(RuleBasedStateMachine):
         assert all(math.isfinite(x) for x in a), dict(zip(OUTPUTS, a))
 
 
+# CI replays a fixed set of sequences (a landing must not depend on luck);
+# DEASIM_HYPOTHESIS_RANDOM=1 explores new ones
 FMICalls.TestCase.settings = settings(max_examples=150, stateful_step_count=30, deadline=None,
+                                      derandomize=not os.environ.get("DEASIM_HYPOTHESIS_RANDOM"),
                                       suppress_health_check=[HealthCheck.too_slow])
 test_fmi_call_sequences = FMICalls.TestCase

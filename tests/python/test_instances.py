@@ -3,6 +3,7 @@ solver failure (issue 3)."""
 
 from __future__ import annotations
 
+import os
 import threading
 
 import numpy as np
@@ -67,7 +68,7 @@ def test_two_instances_in_two_threads_give_their_solo_results():
     assert got == expected
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=not os.environ.get("DEASIM_HYPOTHESIS_RANDOM"))
 @given(k_save=st.integers(0, 120), n_more=st.integers(1, 60), V=st.sampled_from([0.0, 2500.0, 4000.0]))
 def test_state_round_trips_at_random_points_are_bit_for_bit(k_save, n_more, V):
     f = RawFMU(default_fmu_path())
