@@ -10,8 +10,8 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
     const CvodeDriver *d = user_data;
     double *yd = N_VGetArrayPointer(ydot);
-    dea_rhs(d->model, &d->traj, t, N_VGetArrayPointer(y), yd);
-    for (int i = 0; i < DEA_NSTATES; ++i)
+    dea_rhs_states(d->model, &d->traj, t, N_VGetArrayPointer(y), yd);
+    for (int i = 0; i < DEA_NODE; ++i)
         if (!isfinite(yd[i])) return 1; /* recoverable: retry smaller */
     return 0;
 }
@@ -21,10 +21,13 @@ static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
 {
     (void)fy, (void)t1, (void)t2, (void)t3;
     const CvodeDriver *d = user_data;
-    double jac[DEA_NSTATES][DEA_NSTATES];
-    dea_jacobian(d->model, &d->traj, t, N_VGetArrayPointer(y), jac);
-    for (int i = 0; i < DEA_NSTATES; ++i)
-        for (int j = 0; j < DEA_NSTATES; ++j) SM_ELEMENT_D(J, i, j) = jac[i][j];
+    /* the solved states' block of the model's Jacobian */
+    double jac[DEA_NSTATES][DEA_NSTATES], yy[DEA_NSTATES] = {0};
+    const double *yv = N_VGetArrayPointer(y);
+    for (int i = 0; i < DEA_NODE; ++i) yy[i] = yv[i];
+    dea_jacobian(d->model, &d->traj, t, yy, jac);
+    for (int i = 0; i < DEA_NODE; ++i)
+        for (int j = 0; j < DEA_NODE; ++j) SM_ELEMENT_D(J, i, j) = jac[i][j];
     return 0;
 }
 
@@ -48,15 +51,16 @@ int cvd_create(CvodeDriver *d, const DeaModel *model, char *msg, size_t msg_len)
     memset(d, 0, sizeof *d);
     d->model = model;
     if (SUNContext_Create(NULL, &d->ctx) != 0) return fail(msg, msg_len, "SUNContext_Create", -1);
-    d->y = N_VNew_Serial(DEA_NSTATES, d->ctx);
-    d->abstol = N_VNew_Serial(DEA_NSTATES, d->ctx);
+    d->y = N_VNew_Serial(DEA_NODE, d->ctx);
+    d->abstol = N_VNew_Serial(DEA_NODE, d->ctx);
+    d->ydky = N_VNew_Serial(DEA_NODE, d->ctx);
     /* fused vector operations (CVODE clones y): with seven states the cost
      * is in the calls, not the arithmetic */
     if (d->y && N_VEnableFusedOps_Serial(d->y, SUNTRUE) != 0)
         return fail(msg, msg_len, "N_VEnableFusedOps_Serial", -1);
-    d->A = SUNDenseMatrix(DEA_NSTATES, DEA_NSTATES, d->ctx);
+    d->A = SUNDenseMatrix(DEA_NODE, DEA_NODE, d->ctx);
     d->cvode = CVodeCreate(CV_BDF, d->ctx);
-    if (!d->y || !d->abstol || !d->A || !d->cvode) return fail(msg, msg_len, "allocation", -1);
+    if (!d->y || !d->abstol || !d->ydky || !d->A || !d->cvode) return fail(msg, msg_len, "allocation", -1);
     d->LS = SUNLinSol_Dense(d->y, d->A, d->ctx);
     if (!d->LS) return fail(msg, msg_len, "SUNLinSol_Dense", -1);
     int flag = CVodeSetErrHandlerFn(d->cvode, error_handler, d);
@@ -71,6 +75,7 @@ void cvd_free(CvodeDriver *d)
     if (d->A) SUNMatDestroy(d->A);
     if (d->abstol) N_VDestroy(d->abstol);
     if (d->y) N_VDestroy(d->y);
+    if (d->ydky) N_VDestroy(d->ydky);
     if (d->ctx) SUNContext_Free(&d->ctx);
     memset(d, 0, sizeof *d);
 }
@@ -80,10 +85,12 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
                 size_t msg_len)
 {
     double *yv = N_VGetArrayPointer(d->y), *av = N_VGetArrayPointer(d->abstol);
-    for (int i = 0; i < DEA_NSTATES; ++i) {
+    for (int i = 0; i < DEA_NODE; ++i) {
         yv[i] = y[i];
         av[i] = rtol * scale[i];
     }
+    d->t_solver = t;
+    d->max_steps = lim->max_steps;
     int flag;
     if (!d->initialised) {
         if ((flag = CVodeInit(d->cvode, rhs, t, d->y)) != CV_SUCCESS)
@@ -122,6 +129,27 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
     return 0;
 }
 
+/* Gauss-Legendre nodes and weights on [-1, 1], 3 points: exact for degree 5
+ * (the interpolant's own order at most), sixth order in the step, well
+ * inside the error CVODE allows the states over the same step. */
+#define GL_POINTS 3
+static const double GL_X[GL_POINTS] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+static const double GL_W[GL_POINTS] = {0.5555555555555556, 0.8888888888888888, 0.5555555555555556};
+
+/* Adds the energies gained over CVODE's last internal step [t0, t1]. */
+static int integrate_energies(CvodeDriver *d, double t0, double t1, double e[DEA_NQUAD])
+{
+    const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
+    for (int k = 0; k < GL_POINTS; ++k) {
+        const double t = mid + half * GL_X[k];
+        if (CVodeGetDky(d->cvode, t, 0, d->ydky) != CV_SUCCESS) return -1;
+        double r[DEA_NQUAD];
+        dea_energy_rates(d->model, &d->traj, t, N_VGetArrayPointer(d->ydky), r);
+        for (int i = 0; i < DEA_NQUAD; ++i) e[i] += half * GL_W[k] * r[i];
+    }
+    return 0;
+}
+
 int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[DEA_NSTATES],
                 char *msg, size_t msg_len)
 {
@@ -129,15 +157,36 @@ int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[
     d->message[0] = '\0';
     int flag = CVodeSetStopTime(d->cvode, t_end);
     if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetStopTime", flag);
-    sunrealtype t_ret = tr->t0;
-    flag = CVode(d->cvode, t_end, d->y, &t_ret, CV_NORMAL);
+    double e[DEA_NQUAD];
+    for (int i = 0; i < DEA_NQUAD; ++i) e[i] = y[DEA_NODE + i];
+    /* one internal step at a time, to integrate the energies over each; the
+     * stop time makes the last one land on t_end exactly */
+    sunrealtype t_ret = d->t_solver;
+    double t_prev = d->t_solver;
+    long steps = 0;
+    do {
+        if (++steps > d->max_steps) {
+            snprintf(msg, msg_len, "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped "
+                     "at t = %s s", d->max_steps, DEA_NUM((double)t_ret));
+            return -1;
+        }
+        flag = CVode(d->cvode, t_end, d->y, &t_ret, CV_ONE_STEP);
+        if (flag < 0) break;
+        if (integrate_energies(d, t_prev, (double)t_ret, e) != 0) {
+            snprintf(msg, msg_len, "the solver's interpolation failed at t = %s s", DEA_NUM((double)t_ret));
+            return -1;
+        }
+        t_prev = (double)t_ret;
+    } while (t_ret < t_end);
     if (flag < 0) {
         snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", DEA_NUM((double)t_ret), flag,
                  d->message[0] ? d->message : "no message");
         return -1;
     }
+    d->t_solver = (double)t_ret;
     const double *yv = N_VGetArrayPointer(d->y);
-    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = yv[i];
+    for (int i = 0; i < DEA_NODE; ++i) y[i] = yv[i];
+    for (int i = 0; i < DEA_NQUAD; ++i) y[DEA_NODE + i] = e[i];
     return 0;
 }
 

@@ -1,5 +1,11 @@
 /* The CVODE driver: BDF with Newton iterations, a dense direct linear solver
- * and the model's analytic Jacobian.  One SUNContext per driver, so that
+ * and the model's analytic Jacobian.  CVODE carries the charge deficit and
+ * the two Prony histories; the four energy integrals, which do not feed
+ * back, are integrated alongside by the driver: after every internal CVODE
+ * step, Gauss-Legendre quadrature of their rates over that step on CVODE's
+ * own interpolating polynomial (CVodeGetDky).  That keeps them as accurate
+ * as the states while the implicit solve stays 3 x 3 (a step costs about
+ * 40 % less than with seven states).  One SUNContext per driver, so that
  * every FMU instance is independent and nothing is global. */
 #ifndef CVODE_DRIVER_H
 #define CVODE_DRIVER_H
@@ -26,7 +32,10 @@ typedef struct {
 typedef struct {
     SUNContext ctx;
     void *cvode;
-    N_Vector y, abstol;
+    N_Vector y, abstol; /* the DEA_NODE states CVODE solves */
+    N_Vector ydky;      /* scratch for the interpolated states */
+    double t_solver;    /* where CVODE's last internal step ended */
+    long max_steps;     /* internal steps allowed within one advance */
     SUNMatrix A;
     SUNLinearSolver LS;
     int initialised; /* CVodeInit has been called */
@@ -48,8 +57,9 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
                 const double scale[DEA_NSTATES], double rtol, const SolverLimits *lim, char *msg,
                 size_t msg_len);
 /* Integrates along the trajectory from the current time to exactly t_end
- * (never beyond) and writes the state there to y.  Returns 0, or -1 with
- * msg (the solver's own reason); on failure y is left untouched. */
+ * (never beyond): y holds the state at the start (its energies are carried
+ * on from there) and receives the state at t_end.  Returns 0, or -1 with msg
+ * (the solver's own reason); on failure y is not to be used. */
 int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[DEA_NSTATES],
                 char *msg, size_t msg_len);
 /* Counters since creation or the last cvd_clear_stats; restarts counts

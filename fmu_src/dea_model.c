@@ -201,17 +201,31 @@ static Electrical electrical_at(const DeaModel *m, const DeaTrajectory *tr, doub
     return e;
 }
 
+void dea_rhs_states(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
+                    double ydot[DEA_NODE])
+{
+    const double x = dea_trajectory_position(tr, t);
+    const double C = film_capacitance(&m->geom, x);
+    const double dC_dt = film_capacitance_dx(&m->geom, x) * dea_trajectory_velocity(tr, t);
+    ydot[ST_U] = film_deficit_rate(&m->circ, C, dC_dt, y[ST_U], tr->V_B);
+    qlv_history_rates(&m->prony, elastic_stress(m, x), &y[ST_H1], &ydot[ST_H1]);
+}
+
+void dea_energy_rates(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
+                      double rates[DEA_NQUAD])
+{
+    const Electrical e = electrical_at(m, tr, t, y[ST_U]);
+    rates[ST_EB - DEA_NODE] = tr->V_B * e.i_B;
+    rates[ST_ERE - DEA_NODE] = m->circ.R_E * e.i_B * e.i_B;
+    rates[ST_ERL - DEA_NODE] = e.V_DE * e.V_DE / m->circ.R_L;
+    rates[ST_WEM - DEA_NODE] = -film_maxwell_force(&m->geom, e.q, e.x) * e.v;
+}
+
 void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
              double ydot[DEA_NSTATES])
 {
-    const Electrical e = electrical_at(m, tr, t, y[ST_U]);
-    const double dC_dt = film_capacitance_dx(&m->geom, e.x) * e.v;
-    ydot[ST_U] = film_deficit_rate(&m->circ, e.C, dC_dt, y[ST_U], tr->V_B);
-    qlv_history_rates(&m->prony, elastic_stress(m, e.x), &y[ST_H1], &ydot[ST_H1]);
-    ydot[ST_EB] = tr->V_B * e.i_B;
-    ydot[ST_ERE] = m->circ.R_E * e.i_B * e.i_B;
-    ydot[ST_ERL] = e.V_DE * e.V_DE / m->circ.R_L;
-    ydot[ST_WEM] = -film_maxwell_force(&m->geom, e.q, e.x) * e.v;
+    dea_rhs_states(m, tr, t, y, ydot);
+    dea_energy_rates(m, tr, t, y, &ydot[DEA_NODE]);
 }
 
 void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],

@@ -65,6 +65,10 @@ enum {
     ST_WEM, /* electrical energy turned into mechanical work, -int F_em v dt (J) */
     DEA_NSTATES
 };
+/* The first DEA_NODE states are CVODE's; the energy integrals after them are
+ * quadratures (their rates do not feed back) integrated by the driver. */
+#define DEA_NODE 3
+#define DEA_NQUAD (DEA_NSTATES - DEA_NODE)
 
 /* The subsystems' structs built from DeaParams, plus derived constants. */
 typedef struct {
@@ -137,9 +141,14 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
 /* Initial state at the inputs (contract: electrical steady state, film
  * relaxed or freshly stretched, energy integrals zero). */
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES]);
-/* Right-hand side of the ODE at time t on the trajectory. */
+/* Right-hand side of the ODE at time t on the trajectory: all states, or the
+ * DEA_NODE solved ones, or the DEA_NQUAD energy rates (from the solved states). */
 void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
              double ydot[DEA_NSTATES]);
+void dea_rhs_states(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
+                    double ydot[DEA_NODE]);
+void dea_energy_rates(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
+                      double rates[DEA_NQUAD]);
 /* Analytic Jacobian d ydot / d y, row-major J[i][j] = d ydot_i / d y_j. */
 void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
                   double J[DEA_NSTATES][DEA_NSTATES]);

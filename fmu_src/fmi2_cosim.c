@@ -757,6 +757,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
     }
 
     double y[DEA_NSTATES];
+    memcpy(y, s->y, sizeof y); /* the solver advances a copy: s->y stays for a failed step */
     if (cvd_advance(&c->solver, &tr, clock_end, y, c->msg, sizeof c->msg) != 0) {
         /* the FMU stays exactly at the start of the failed step */
         s->restart_pending = 1;
