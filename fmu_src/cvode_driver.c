@@ -90,7 +90,7 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
         av[i] = rtol * scale[i];
     }
     d->t_solver = t;
-    d->max_steps = lim->max_steps;
+    d->max_steps = lim->max_steps; /* enforced by cvd_advance: CVODE takes one step per call there */
     int flag;
     if (!d->initialised) {
         if ((flag = CVodeInit(d->cvode, rhs, t, d->y)) != CV_SUCCESS)
@@ -114,8 +114,6 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
     d->restarts++;
     if ((flag = CVodeSVtolerances(d->cvode, rtol, d->abstol)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSVtolerances", flag);
-    if ((flag = CVodeSetMaxNumSteps(d->cvode, lim->max_steps)) != CV_SUCCESS)
-        return fail(msg, msg_len, "CVodeSetMaxNumSteps", flag);
     if ((flag = CVodeSetMaxOrd(d->cvode, lim->max_order)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSetMaxOrd", flag);
     if ((flag = CVodeSetMaxStep(d->cvode, lim->h_max)) != CV_SUCCESS)

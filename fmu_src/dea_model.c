@@ -268,7 +268,7 @@ void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double
 
     if (m->frame_enabled) {
         const FrameState fs = frame_state(&m->frame, &m->frame_ref, x);
-        o->F_s = fs.spring_force + m->moving_mass * (a + m->g); /* eqs. (30), (38) */
+        o->F_s = frame_force(&fs, m->moving_mass, a, m->g);
         o->U_s = fs.energy;
         o->theta_c = fs.k.theta_c;
         o->theta_r = fs.k.theta_r;

@@ -94,7 +94,7 @@ double frame_spring_force(const FrameParams *p, double r_s)
     return frame_state(p, &ref, r_s).spring_force;
 }
 
-double frame_force(const FrameParams *p, double r_s, double moving_mass, double a, double g)
+double frame_force(const FrameState *st, double moving_mass, double a, double g)
 {
-    return frame_spring_force(p, r_s) + moving_mass * (a + g);
+    return st->spring_force + moving_mass * (a + g);
 }

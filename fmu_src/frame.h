@@ -55,8 +55,8 @@ double frame_joint_energy(const FrameParams *p, double r_s);
 /* Elastic frame force 2 T^t e_Cm of eq. (38): the force on the platform along
  * x from the joint springs of both halves (positive = must be pulled out). */
 double frame_spring_force(const FrameParams *p, double r_s);
-/* Whole frame force of eq. (38): springs plus the platform inertia and
- * gravity of eq. (30), 2 e_Is = (m_s + m_eq)(a + g). */
-double frame_force(const FrameParams *p, double r_s, double moving_mass, double a, double g);
+/* Whole frame force of eq. (38) at a computed state: springs plus the
+ * platform inertia and gravity of eq. (30), 2 e_Is = (m_s + m_eq)(a + g). */
+double frame_force(const FrameState *st, double moving_mass, double a, double g);
 
 #endif

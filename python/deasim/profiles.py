@@ -174,10 +174,6 @@ class MotionProfile:
             return self.segments[i].state(t)
         return self.state(t)
 
-    def position_before(self, t: float) -> float:
-        """x(t-), the left limit of the position."""
-        return self.state_before(t)[0]
-
     def breakpoints(self) -> list[float]:
         pts = {self.t_start}
         for seg in self.segments:

@@ -30,9 +30,8 @@ class ScenarioOutput:
     summary: dict[str, Any]
     notes: list[str] = field(default_factory=list)
 
-    def write_csv(self, path: str | Path, sample_every: float | None = None) -> Path:
-        """All runs in one CSV with a `run` column; optionally only the rows on
-        a coarser time grid (every `sample_every` seconds)."""
+    def write_csv(self, path: str | Path) -> Path:
+        """All runs in one CSV with a `run` column."""
         path = Path(path)
         first = next(iter(self.runs.values()))
         names = list(first.names)
@@ -40,18 +39,9 @@ class ScenarioOutput:
             w = csv.writer(fh)
             w.writerow(["run"] + names)
             for label, res in self.runs.items():
-                rows = sample_rows(res, sample_every) if sample_every else np.arange(len(res))
-                for i in rows:
+                for i in range(len(res)):
                     w.writerow([label] + [repr(float(res.data[n][i])) for n in names])
         return path
-
-
-def sample_rows(res: Result, every: float) -> np.ndarray:
-    """Indices of the rows nearest to t0, t0 + every, ... (the run's grid holds them)."""
-    t = res["time"]
-    targets = np.arange(t[0], t[-1] + 0.5 * every, every)
-    idx = np.clip(np.searchsorted(t, targets - 1e-9 * every), 0, len(t) - 1)
-    return np.unique(idx)
 
 
 # -- profiles of the seed's tests --------------------------------------------

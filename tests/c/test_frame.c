@@ -47,7 +47,9 @@ int main(void)
     /* a frame precompressed below r_s0 pushes outward: F_s < 0 */
     CHECK(frame_spring_force(&FR, 0.03) < 0.0);
     /* inertia and gravity of eq. (30): (m_s + m_eq)(a + g) */
-    CHECK_CLOSE(frame_force(&FR, 0.03, 0.01, 2.0, 9.81) - frame_spring_force(&FR, 0.03), 0.01 * 11.81,
+    const FrameReference ref = frame_reference(&FR);
+    const FrameState st = frame_state(&FR, &ref, 0.03);
+    CHECK_CLOSE(frame_force(&st, 0.01, 2.0, 9.81) - frame_spring_force(&FR, 0.03), 0.01 * 11.81,
                 1e-12, 0.0);
 
     /* joint rotations [th_c, th_c - th_r, th_r] by hand at one point */

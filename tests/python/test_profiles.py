@@ -52,7 +52,7 @@ def test_short_move_is_triangular():
 def test_step_is_a_jump_at_the_end_time():
     p = MotionProfile(0.02).hold(1.0).step(0.03).hold(1.0)
     assert p.state(0.999)[0] == 0.02 and p.state(1.0)[0] == 0.03
-    assert p.position_before(1.0) == 0.02
+    assert p.state_before(1.0)[0] == 0.02
     assert 1.0 in p.breakpoints()
 
 
