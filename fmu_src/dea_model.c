@@ -128,14 +128,149 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
     m->g = p->g;
     m->E_breakdown = p->film.E_breakdown;
 
-    if (m->frame_enabled && !frame_reaches(&m->frame, p->frame.r_s0)) {
-        double lo, hi;
-        frame_reach(&m->frame, &lo, &hi);
+    /* eq. (6): the Maxwell stress eps E^2 must stay representable up to the
+     * breakdown field, the largest field the film is meant to carry */
+    const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
+    if (log(VACUUM_PERMITTIVITY * p->film.eps_r) + 2.0 * log(p->film.E_breakdown) > ln_limit) {
         snprintf(msg, msg_len,
-                 "frame.r_s0 = %s m is out of range: links frame.r_c = %s m and frame.r_r = "
-                 "%s m reach (%s, %s) m",
-                 DEA_NUM(p->frame.r_s0), DEA_NUM(p->frame.r_c), DEA_NUM(p->frame.r_r), DEA_BOUND(lo),
-                 DEA_BOUND(hi));
+                 "film.eps_r = %s and film.E_breakdown = %s V/m are out of range: the Maxwell stress "
+                 "at the breakdown field, eps0 eps_r E_breakdown^2 (eq. 6), would exceed 2^1000 Pa; "
+                 "allowed range of film.eps_r is [1, %s] at this E_breakdown",
+                 DEA_NUM(p->film.eps_r), DEA_NUM(p->film.E_breakdown),
+                 DEA_BOUND(DEA_MAGNITUDE_LIMIT / (VACUUM_PERMITTIVITY * p->film.E_breakdown * p->film.E_breakdown)));
+        return -1;
+    }
+
+    dea_film_range(m, &m->film_x_min, &m->film_x_max);
+    m->x_min = m->film_x_min;
+    m->x_max = m->film_x_max;
+    if (m->frame_enabled) {
+        double lo, hi;
+        frame_usable_reach(&m->frame, &lo, &hi);
+        if (!frame_reaches(&m->frame, p->frame.r_s0)) {
+            double glo, ghi;
+            frame_reach(&m->frame, &glo, &ghi);
+            snprintf(msg, msg_len,
+                     "frame.r_s0 = %s m is out of range: links frame.r_c = %s m and frame.r_r = %s m "
+                     "reach (%s, %s) m, and the model holds %g (r_c + r_r) inside those ends: allowed "
+                     "range is [%.9g, %.9g] m",
+                     DEA_NUM(p->frame.r_s0), DEA_NUM(p->frame.r_c), DEA_NUM(p->frame.r_r), DEA_BOUND(glo),
+                     DEA_BOUND(ghi), FRAME_REACH_MARGIN, lo, hi);
+            return -1;
+        }
+        /* the film must stay finite wherever the frame can take it */
+        if (dea_film_range_check(m, lo, hi, "that the frame reaches", msg, msg_len) != 0) return -1;
+        m->x_min = fmax(m->x_min, lo);
+        m->x_max = fmin(m->x_max, hi);
+    }
+    return 0;
+}
+
+/* What bounds the film's finite range at one end. */
+enum { BY_STRETCH, BY_OGDEN_POWER, BY_OGDEN_COMPRESSION = BY_OGDEN_POWER + OGDEN_TERMS,
+       BY_THICKNESS = BY_OGDEN_COMPRESSION + OGDEN_TERMS, BY_CAPACITANCE, BY_NOTHING };
+
+static const char *film_bound_name(int by, char *buf, size_t n)
+{
+    if (by >= BY_OGDEN_POWER && by < BY_OGDEN_POWER + OGDEN_TERMS)
+        snprintf(buf, n, "ogden.mu%d lambda^ogden.alpha%d of eq. 13", by - BY_OGDEN_POWER + 1, by - BY_OGDEN_POWER + 1);
+    else if (by >= BY_OGDEN_COMPRESSION && by < BY_OGDEN_COMPRESSION + OGDEN_TERMS)
+        snprintf(buf, n, "ogden.mu%d (lambda lambda_p)^-ogden.alpha%d of eq. 13", by - BY_OGDEN_COMPRESSION + 1,
+                 by - BY_OGDEN_COMPRESSION + 1);
+    else if (by == BY_THICKNESS) snprintf(buf, n, "the thickness z of eq. 1");
+    else if (by == BY_CAPACITANCE) snprintf(buf, n, "the capacitance C_DE of eq. 2");
+    else snprintf(buf, n, "the stretch lambda");
+    return buf;
+}
+
+/* lo = max(lo, v), remembering what set it; the same for hi = min(hi, v). */
+static void raise_to(double *lo, int *lo_by, double v, int by)
+{
+    if (v > *lo) *lo = v, *lo_by = by;
+}
+static void lower_to(double *hi, int *hi_by, double v, int by)
+{
+    if (v < *hi) *hi = v, *hi_by = by;
+}
+
+static void film_range_by(const DeaModel *m, double *x_min, double *x_max, int *min_by, int *max_by)
+{
+    const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
+    const double ln_lp = log(m->geom.lambda_p);
+    double lo = -ln_limit, hi = ln_limit; /* ln lambda: the stretch itself */
+    *min_by = *max_by = BY_STRETCH;
+    for (int k = 0; k < OGDEN_TERMS; ++k) {
+        const double mu = m->ogden.mu[k], a = m->ogden.alpha[k];
+        if (mu == 0.0 || a == 0.0) continue;
+        /* |mu| lambda^|a| <= limit for the growing power of eq. (13) */
+        const double room = ln_limit - log(fabs(mu));
+        const double w = room > 0.0 ? room / fabs(a) : -INFINITY;
+        if (a > 0.0) { /* lambda^a grows with lambda, (lambda lambda_p)^-a as it shrinks */
+            lower_to(&hi, max_by, w, BY_OGDEN_POWER + k);
+            raise_to(&lo, min_by, -w - ln_lp, BY_OGDEN_COMPRESSION + k);
+        } else {
+            raise_to(&lo, min_by, -w, BY_OGDEN_POWER + k);
+            lower_to(&hi, max_by, w - ln_lp, BY_OGDEN_COMPRESSION + k);
+        }
+    }
+    /* thickness z = z'/(lambda lambda_p), eq. (1), within [1/limit, limit] */
+    const double ln_z = log(m->geom.z_ref);
+    lower_to(&hi, max_by, ln_z - ln_lp + ln_limit, BY_THICKNESS);
+    raise_to(&lo, min_by, ln_z - ln_lp - ln_limit, BY_THICKNESS);
+    /* capacitance C = c x^2, eq. (2), within [1/limit, limit] */
+    const double ln_x_ref = log(m->geom.x_ref);
+    const double ln_c = log(m->geom.eps) + log(m->geom.y_ref) + 2.0 * ln_lp - ln_z - ln_x_ref;
+    lower_to(&hi, max_by, 0.5 * (ln_limit - ln_c) - ln_x_ref, BY_CAPACITANCE);
+    raise_to(&lo, min_by, 0.5 * (-ln_limit - ln_c) - ln_x_ref, BY_CAPACITANCE);
+    if (!(lo < hi)) { /* empty */
+        *x_min = INFINITY, *x_max = -INFINITY;
+        return;
+    }
+    *x_min = m->geom.x_ref * exp(lo);
+    *x_max = m->geom.x_ref * exp(hi);
+}
+
+void dea_film_range(const DeaModel *m, double *x_min, double *x_max)
+{
+    int min_by, max_by;
+    film_range_by(m, x_min, x_max, &min_by, &max_by);
+}
+
+int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char *what, char *msg,
+                         size_t msg_len)
+{
+    const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
+    const double ln_lp = log(m->geom.lambda_p);
+    const double la = log(x_lo / m->geom.x_ref), lb = log(x_hi / m->geom.x_ref);
+    static const char *const MU[OGDEN_TERMS] = {"ogden.mu1", "ogden.mu2"};
+    static const char *const ALPHA[OGDEN_TERMS] = {"ogden.alpha1", "ogden.alpha2"};
+    for (int k = 0; k < OGDEN_TERMS; ++k) {
+        const double mu = m->ogden.mu[k], a = m->ogden.alpha[k];
+        if (mu == 0.0 || a == 0.0) continue;
+        const double room = ln_limit - log(fabs(mu));
+        if (!(room > 0.0)) {
+            snprintf(msg, msg_len, "%s = %s Pa is out of range: allowed range is [-%s, %s] (2^1000)", MU[k],
+                     DEA_NUM(mu), DEA_BOUND(DEA_MAGNITUDE_LIMIT), DEA_BOUND(DEA_MAGNITUDE_LIMIT));
+            return -1;
+        }
+        /* the largest |ln| of the growing power over the stretch range */
+        const double span = a > 0.0 ? fmax(lb, -(la + ln_lp)) : fmax(-la, lb + ln_lp);
+        if (span <= 0.0) continue; /* both powers stay below 1 */
+        const double a_max = room / span;
+        if (fabs(a) > a_max) {
+            snprintf(msg, msg_len,
+                     "%s = %s is out of range: allowed range is %s%s%s over the stretch lambda = %s to %s %s "
+                     "(beyond it %s lambda^%s of eq. 13 exceeds 2^1000 Pa)",
+                     ALPHA[k], DEA_NUM(a), a > 0.0 ? "[0, " : "[-", DEA_BOUND(a_max), a > 0.0 ? "]" : ", 0]",
+                     DEA_BOUND(x_lo / m->geom.x_ref), DEA_BOUND(x_hi / m->geom.x_ref), what, MU[k], ALPHA[k]);
+            return -1;
+        }
+    }
+    if (!(x_lo >= m->film_x_min && x_hi <= m->film_x_max)) {
+        snprintf(msg, msg_len,
+                 "x = %s to %s m %s is out of range: the film's thickness (eq. 1), capacitance (eq. 2) "
+                 "and elastic stress (eq. 13) stay within 2^-1000 to 2^1000 for x in [%s, %s] m only",
+                 DEA_NUM(x_lo), DEA_NUM(x_hi), what, DEA_BOUND(m->film_x_min), DEA_BOUND(m->film_x_max));
         return -1;
     }
     return 0;
@@ -148,15 +283,46 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
         return -1;
     }
     if (m->frame_enabled && !frame_reaches(&m->frame, x)) {
-        double lo, hi;
-        frame_reach(&m->frame, &lo, &hi);
+        double lo, hi, glo, ghi;
+        frame_usable_reach(&m->frame, &lo, &hi);
+        frame_reach(&m->frame, &glo, &ghi);
         snprintf(msg, msg_len,
-                 "%s = %s m is out of range: the frame (r_c = %s m, r_r = %s m) reaches "
-                 "(%s, %s) m",
-                 what, DEA_NUM(x), DEA_NUM(m->frame.r_c), DEA_NUM(m->frame.r_r), DEA_BOUND(lo), DEA_BOUND(hi));
+                 "%s = %s m is out of range: the frame (r_c = %s m, r_r = %s m) reaches (%s, %s) m, and "
+                 "the model holds %g (r_c + r_r) inside those ends (eqs. 26-29): allowed range is [%.9g, %.9g] m",
+                 what, DEA_NUM(x), DEA_NUM(m->frame.r_c), DEA_NUM(m->frame.r_r), DEA_BOUND(glo), DEA_BOUND(ghi),
+                 FRAME_REACH_MARGIN, lo, hi);
+        return -1;
+    }
+    if (!(x >= m->film_x_min && x <= m->film_x_max)) {
+        double lo, hi;
+        int min_by, max_by;
+        film_range_by(m, &lo, &hi, &min_by, &max_by);
+        char cause[96];
+        if (!(lo <= hi)) {
+            snprintf(msg, msg_len, "%s = %s m is out of range: the film model holds nowhere with these parameters "
+                     "(%s and %s cannot both stay within 2^1000)", what, DEA_NUM(x),
+                     film_bound_name(min_by, (char[96]){0}, 96), film_bound_name(max_by, cause, sizeof cause));
+            return -1;
+        }
+        snprintf(msg, msg_len,
+                 "%s = %s m is out of range: allowed range is [%.9g, %.9g] m, where %s stays within "
+                 "[2^-1000, 2^1000]",
+                 what, DEA_NUM(x), lo, hi, film_bound_name(x < lo ? min_by : max_by, cause, sizeof cause));
         return -1;
     }
     return 0;
+}
+
+double dea_voltage_limit(const DeaModel *m, double x_max)
+{
+    /* each of the three grows as V_B^2 times a coefficient; all in logs */
+    const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
+    const double ln_y_p = log(m->geom.lambda_p * m->geom.y_ref);
+    const double ln_maxwell = log(m->geom.eps) + ln_y_p - log(film_thickness(&m->geom, x_max)); /* eps y_p / z */
+    const double ln_power = -log(m->circ.R_E);
+    const double ln_energy = log(0.5 * film_capacitance(&m->geom, x_max));
+    const double ln_coef = fmax(ln_maxwell, fmax(ln_power, ln_energy));
+    return exp(0.5 * (ln_limit - ln_coef));
 }
 
 static double elastic_stress(const DeaModel *m, double x)

@@ -83,7 +83,19 @@ typedef struct {
     double moving_mass; /* m_s + m_eq, eq. (30) */
     double g;
     double E_breakdown;
+    /* positions the model holds for: the frame's usable reach (when the frame
+     * is on) and the film's finite range (see dea_film_range) */
+    double x_min, x_max;
+    double film_x_min, film_x_max;
 } DeaModel;
+
+/* The largest magnitude a physical quantity of the model may take.  DBL_MAX
+ * is about 2^1024; 2^1000 keeps 2^24 of headroom for the sums and products
+ * each output is formed from (sigma_ve adds up to twelve stress terms, the
+ * stiffness multiplies a stress by alpha / lambda, the force by a
+ * cross-section), so that a quantity within the limit never makes an output
+ * overflow.  The reciprocal bounds the quantities the model divides by. */
+#define DEA_MAGNITUDE_LIMIT 0x1p1000
 
 /* The configuration the charge deficit refers to: q = u + k C(x) V_B.
  * During a step it is the trajectory itself; between steps it is where the
@@ -134,9 +146,24 @@ int dea_range_check(DeaRange range, const char *name, double value, char *msg, s
  * Returns 0, or -1 with a message naming the parameter, its value and the
  * allowed range in msg. */
 int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len);
+/* The film's finite range: positions at which its thickness (eq. 1),
+ * capacitance (eq. 2) and every power of its elastic stress (eq. 13) stay
+ * within [1/DEA_MAGNITUDE_LIMIT, DEA_MAGNITUDE_LIMIT]; closed forms in the
+ * logarithms of the parameters.  Empty (min > max) if there is none. */
+void dea_film_range(const DeaModel *m, double *x_min, double *x_max);
+/* Checks that the film stays finite over [x_lo, x_hi] ("what" says where the
+ * range comes from); the message names the Ogden exponent and its allowed
+ * range when a power of eq. (13) is what overflows. */
+int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char *what, char *msg,
+                         size_t msg_len);
 /* Checks that a position is inside the model's domain (x > 0, in the
- * frame's reach); returns 0, or -1 with a message. */
+ * frame's usable reach, in the film's finite range); returns 0, or -1 with a
+ * message naming the allowed range, or the parameter that narrows it. */
 int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len);
+/* The largest |V_B| for which the Maxwell force (eq. 7), the source power
+ * V_B^2 / R_E and the electrostatic energy C V_B^2 / 2 stay within
+ * DEA_MAGNITUDE_LIMIT at positions up to x_max. */
+double dea_voltage_limit(const DeaModel *m, double x_max);
 
 /* Initial state at the inputs (contract: electrical steady state, film
  * relaxed or freshly stretched, energy integrals zero). */

@@ -49,10 +49,14 @@ double film_source_current(const FilmCircuit *c, double V_B, double V_DE)
 double film_maxwell_force(const FilmGeometry *g, double q, double x)
 {
     const double y_p = g->lambda_p * g->y_ref;
-    return -g->x_ref * g->z_ref * q * q / (g->eps * g->lambda_p * y_p * x * x * x);
+    /* the coefficient first, then q twice: q^2 alone can overflow where the
+     * force does not (a large capacitance) */
+    const double per_q2 = g->x_ref * g->z_ref / (g->eps * g->lambda_p * y_p * x * x * x);
+    return -(per_q2 * q) * q;
 }
 
-double film_electrostatic_energy(double C, double q) { return 0.5 * q * q / C; }
+/* (q / C) q rather than q^2 / C, for the same reason */
+double film_electrostatic_energy(double C, double q) { return 0.5 * (q / C) * q; }
 
 double film_divider(const FilmCircuit *c) { return c->R_L / (c->R_E + c->R_L); }
 

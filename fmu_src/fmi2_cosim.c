@@ -9,6 +9,7 @@
  *
  * The dynamic state that fmi2GetFMUstate saves and the serialized blob holds
  * is DynState: plain data, no pointers. */
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -251,50 +252,122 @@ static SolverLimits solver_limits(const DeaParams *p)
                           p->solver.max_conv_fails, p->solver.h_max};
 }
 
-/* Checks that the inputs are usable at tau = 0 (finite, x in the domain). */
+static int voltage_usable(Instance *c, double V_B, double x_max, char *msg, size_t len);
+
+/* Checks that the inputs are usable at tau = 0 (finite, x in the domain, V_B
+ * within the voltage the model can represent there). */
 static int inputs_usable(Instance *c, const DeaInputs *in, char *msg, size_t len)
 {
     if (!isfinite(in->V_B)) return snprintf(msg, len, "input V_B = %g V is not finite", in->V_B), 0;
     if (!isfinite(in->v)) return snprintf(msg, len, "input v = %g m/s is not finite", in->v), 0;
     if (!isfinite(in->a)) return snprintf(msg, len, "input a = %g m/s2 is not finite", in->a), 0;
-    return dea_position_check(&c->model, in->x, "input x", msg, len) == 0;
+    if (dea_position_check(&c->model, in->x, "input x", msg, len) != 0) return 0;
+    return voltage_usable(c, in->V_B, in->x, msg, len);
 }
 
-/* Position at which the outputs are evaluated now. */
-static double output_position(const DynState *s)
+/* |V_B| within the limit at positions up to x_max. */
+static int voltage_usable(Instance *c, double V_B, double x_max, char *msg, size_t len)
 {
-    return s->inputs.x + s->tau_out * (s->inputs.v + 0.5 * s->inputs.a * s->tau_out);
+    const double limit = dea_voltage_limit(&c->model, x_max);
+    if (fabs(V_B) <= limit) return 1;
+    snprintf(msg, len,
+             "input V_B = %s V is out of range: allowed range is [-%s, %s] V at x up to %s m (beyond it "
+             "the Maxwell force of eq. 7, the source power V_B^2 / R_E or the stored energy C V_B^2 / 2 "
+             "exceeds 2^1000)",
+             DEA_NUM(V_B), DEA_BOUND(limit), DEA_BOUND(limit), DEA_NUM(x_max));
+    return 0;
 }
 
-/* Brings the outputs up to date; before initialisation they show the
- * initial state at the current inputs.  Returns fmi2OK, or fmi2Error (bad
- * parameters) or fmi2Warning (inputs outside the domain: the outputs keep
- * their last values rather than turn NaN). */
-static fmi2Status update_outputs(Instance *c, const char *fn)
+/* Whether two values of an input are the same up to rounding: within
+ * CONTINUATION_ULPS units in the last place of the magnitude the value is
+ * computed from (a master that interpolates a constant between table rows,
+ * or evaluates a profile with another formula, lands a few ulps away). */
+#define CONTINUATION_ULPS 16.0
+static double rounding_tolerance(double magnitude) { return CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
+static int same_to_rounding(double a, double b, double magnitude)
 {
-    if (!c->s.outputs_dirty) return fmi2OK;
-    if (ensure_model(c, fn) != fmi2OK) return fmi2Error;
-    DeaInputs at = c->s.inputs;
-    at.x = output_position(&c->s);
-    if (!inputs_usable(c, &at, c->msg, sizeof c->msg)) {
-        if (!c->s.stale_warned) LOG_WARN(c, "%s: outputs not updated: %s", fn, c->msg);
-        c->s.stale_warned = 1;
-        return fmi2Warning;
+    return fabs(a - b) <= rounding_tolerance(magnitude);
+}
+
+/* The point the outputs are evaluated at: on the last step's trajectory at
+ * tau_out after a step, at the inputs once x, v or a has been set (tau_out
+ * is then 0); V_B as set. */
+typedef struct {
+    double x, a, V_B;
+} OutputPoint;
+
+static OutputPoint output_point(const DynState *s)
+{
+    OutputPoint pt = {s->inputs.x, s->inputs.a, s->inputs.V_B};
+    if (s->tau_out > 0.0) {
+        const DeaTrajectory *tr = &s->last_traj;
+        pt.x = dea_trajectory_position(tr, tr->t0 + s->tau_out);
+        pt.a = tr->a0;
     }
+    return pt;
+}
+
+/* Every Real output finite, or -1 with a message that names the first one
+ * that is not and where. */
+static int outputs_finite(const DeaOutputs *o, const OutputPoint *pt, char *msg, size_t len)
+{
+    for (size_t i = 0; i < DEA_NVARS; ++i) {
+        const VarInfo *v = &DEA_VAR_TABLE[i];
+        if (v->causality != VC_OUTPUT || v->type != VT_REAL) continue;
+        const double value = *(const double *)((const char *)o + v->offset);
+        if (isfinite(value)) continue;
+        snprintf(msg, len,
+                 "output %s = %g is not finite at x = %s m, V_B = %s V, a = %s m/s2: the computation "
+                 "overflows there, outside the model's domain",
+                 v->name, value, DEA_NUM(pt->x), DEA_NUM(pt->V_B), DEA_NUM(pt->a));
+        return -1;
+    }
+    return 0;
+}
+
+/* The outputs of state s (its mode, inputs, solver state and trajectory),
+ * with the model already built; before initialisation they show the initial
+ * state at the inputs.  Returns 0, or -1 with msg (inputs outside the
+ * domain, or an output that would not be finite). */
+static int compute_outputs(Instance *c, const DynState *s, DeaOutputs *out, char *msg, size_t len)
+{
+    const OutputPoint pt = output_point(s);
+    DeaInputs at = s->inputs;
+    at.x = pt.x, at.a = pt.a, at.V_B = pt.V_B;
+    if (!inputs_usable(c, &at, msg, len)) return -1;
     double y0[DEA_NSTATES];
-    const double *y = c->s.y;
-    DeaChargeRef ref = c->s.charge_ref;
-    if (c->s.mode & (M_INSTANTIATED | M_INIT)) {
+    const double *y = s->y;
+    DeaChargeRef ref = s->charge_ref;
+    if (s->mode & (M_INSTANTIATED | M_INIT)) {
         dea_initial_state(&c->model, &at, y0);
         y = y0;
         ref = (DeaChargeRef){at.x, at.V_B};
     }
-    dea_outputs(&c->model, at.x, at.a, at.V_B, y, &ref, &c->s.outputs);
+    DeaOutputs o = s->outputs;
+    dea_outputs(&c->model, pt.x, pt.a, pt.V_B, y, &ref, &o);
+    if (outputs_finite(&o, &pt, msg, len) != 0) return -1;
     const SolverStats st = cvd_stats(&c->solver);
-    c->s.outputs.solver_steps = (int)st.steps;
-    c->s.outputs.solver_rhs_evals = (int)st.rhs_evals;
-    c->s.outputs.solver_jac_evals = (int)st.jac_evals;
-    c->s.outputs.solver_restarts = (int)st.restarts;
+    o.solver_steps = (int)st.steps;
+    o.solver_rhs_evals = (int)st.rhs_evals;
+    o.solver_jac_evals = (int)st.jac_evals;
+    o.solver_restarts = (int)st.restarts;
+    *out = o;
+    return 0;
+}
+
+/* Brings the outputs up to date.  Returns fmi2OK, or fmi2Error (bad
+ * parameters) or fmi2Warning (inputs outside the domain, or outputs that
+ * would not be finite: the outputs keep their last values rather than turn
+ * NaN, and the message says why). */
+static fmi2Status update_outputs(Instance *c, const char *fn)
+{
+    if (!c->s.outputs_dirty) return fmi2OK;
+    if (ensure_model(c, fn) != fmi2OK) return fmi2Error;
+    if (compute_outputs(c, &c->s, &c->s.outputs, c->msg, sizeof c->msg) != 0) {
+        if (!c->s.stale_warned) LOG_WARN(c, "%s: outputs not updated: %s", fn, c->msg);
+        c->s.stale_warned = 1;
+        return fmi2Warning;
+    }
     c->s.outputs_dirty = 0;
     return fmi2OK;
 }
@@ -449,14 +522,21 @@ FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component component)
         LOG_ERR(c, "fmi2ExitInitializationMode: initial %s", c->msg);
         return fmi2Error;
     }
-    dea_initial_state(&c->model, &c->s.inputs, c->s.y);
-    c->s.charge_ref = (DeaChargeRef){c->s.inputs.x, c->s.inputs.V_B};
-    c->s.time = c->s.last_successful_time = c->s.start_time;
-    c->s.tau_out = 0.0;
-    c->s.restart_pending = 1;
-    c->s.mode = M_STEP_COMPLETE;
-    c->s.outputs_dirty = 1;
-    if (update_outputs(c, "fmi2ExitInitializationMode") != fmi2OK) return fmi2Error;
+    /* the initial state is built aside and taken only if every output is
+     * finite: otherwise the instance stays in initialisation, fixable */
+    DynState next = c->s;
+    dea_initial_state(&c->model, &next.inputs, next.y);
+    next.charge_ref = (DeaChargeRef){next.inputs.x, next.inputs.V_B};
+    next.time = next.last_successful_time = next.start_time;
+    next.tau_out = 0.0;
+    next.restart_pending = 1;
+    next.mode = M_STEP_COMPLETE;
+    if (compute_outputs(c, &next, &next.outputs, c->msg, sizeof c->msg) != 0) {
+        LOG_ERR(c, "fmi2ExitInitializationMode: the initial state is refused: %s", c->msg);
+        return fmi2Error;
+    }
+    next.outputs_dirty = 0;
+    c->s = next;
     return check_warnings(c);
 }
 
@@ -661,29 +741,42 @@ FMI2_Export fmi2Status fmi2SetString(fmi2Component component, const fmi2ValueRef
 
 /* Rounds a time to the FMU's clock: a multiple of 2^(e - 40) where 2^e is
  * the time's magnitude (at least 1 s). */
+static double clock_resolution(double t) { return ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40); }
+
 static double clock_tick(double t)
 {
-    const double q = ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40);
+    const double q = clock_resolution(t);
     return rint(t / q) * q;
 }
 
 /* Whether the new step's inputs continue the last step's trajectory, so that
- * the solver's history stays valid (no restart).  A mismatch at rounding
- * level is no discontinuity: the caller's profile and the polynomial round
- * differently; the step then starts exactly where the last one ended. */
-static int continue_last_step(const DynState *s, DeaTrajectory *tr)
+ * the solver's history stays valid (no restart).  Every input is treated
+ * alike: x and v must equal the end of the last trajectory, a and V_B its
+ * values, each up to rounding (same_to_rounding, on the magnitude of the
+ * terms the value is computed from) and, for x and v, up to what the
+ * platform moves in one tick of the FMU's clock (the last trajectory ran on
+ * the clock, the master's profile on its own times).  Within that, a master
+ * that interpolates a constant between table rows or evaluates its profile
+ * with another formula continues the step; the step then follows the
+ * master's values, so nothing accumulates.  Anything more is a jump, in a as
+ * much as in x or V_B: the BDF history of the last trajectory does not
+ * describe the new one (a jump in a breaks the smoothness of dC/dt in eq. 4,
+ * and the error test on the charge deficit, whose absolute tolerance
+ * resolves the current of the slowest stroke, then fails step after step
+ * from an order-5 history), so the solver restarts. */
+static int continue_last_step(const DynState *s, const DeaTrajectory *tr)
 {
     const DeaTrajectory *p = &s->last_traj;
-    const double t_end = p->t0 + s->last_h;
-    const double x_end = dea_trajectory_position(p, t_end);
-    const double v_end = dea_trajectory_velocity(p, t_end);
-    const double x_tol = 1e-10 * fabs(x_end);
-    const double v_tol = 1e-8 * fmax(fabs(v_end), fabs(tr->v0)) + 1e-15;
-    if (!(tr->V_B == p->V_B && fabs(tr->x0 - x_end) <= x_tol && fabs(tr->v0 - v_end) <= v_tol))
-        return 0;
-    tr->x0 = x_end;
-    tr->v0 = v_end;
-    return 1;
+    const double tau = s->last_h;
+    const double x_end = dea_trajectory_position(p, p->t0 + tau);
+    const double v_end = dea_trajectory_velocity(p, p->t0 + tau);
+    const double tick = clock_resolution(p->t0 + tau);
+    const double x_round = fmax(fabs(x_end), fabs(p->x0) + fabs(p->v0 * tau) + fabs(0.5 * p->a0 * tau * tau));
+    const double v_round = fmax(fabs(v_end), fabs(p->v0) + fabs(p->a0 * tau));
+    return fabs(tr->x0 - x_end) <= rounding_tolerance(x_round) + fabs(v_end) * tick &&
+           fabs(tr->v0 - v_end) <= rounding_tolerance(v_round) + fabs(p->a0) * tick &&
+           same_to_rounding(tr->a0, p->a0, fmax(fabs(tr->a0), fabs(p->a0))) &&
+           same_to_rounding(tr->V_B, p->V_B, fmax(fabs(tr->V_B), fabs(p->V_B)));
 }
 
 FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommunicationPoint,
@@ -733,7 +826,8 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         dea_position_check(&c->model, x_min, "x (smallest position within the step)", c->msg,
                            sizeof c->msg) != 0 ||
         dea_position_check(&c->model, x_max, "x (largest position within the step)", c->msg,
-                           sizeof c->msg) != 0) {
+                           sizeof c->msg) != 0 ||
+        !voltage_usable(c, s->inputs.V_B, x_max, c->msg, sizeof c->msg)) {
         LOG_DISCARD(c, "fmi2DoStep at t = %s s refused: %s", DEA_NUM(s->time), c->msg);
         s->mode = M_STEP_FAILED;
         return fmi2Discard;
@@ -767,17 +861,34 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
                     DEA_NUM(s->time), DEA_NUM(h), c->msg, DEA_NUM(s->time));
         return fmi2Discard;
     }
-    memcpy(s->y, y, sizeof y);
-    s->charge_ref = (DeaChargeRef){dea_trajectory_position(&tr, clock_end), tr.V_B};
-    s->time = t_end;
-    s->last_successful_time = t_end;
-    s->last_traj = tr;
-    s->last_h = h_clock;
-    s->tau_out = h_clock;
-    s->outputs_dirty = 1;
-    s->mode = M_STEP_COMPLETE;
-    if (update_outputs(c, "fmi2DoStep") != fmi2OK) return fmi2Error; /* cannot happen: x checked */
-    return check_warnings(c);
+    /* the step's end is taken only if the state and every output are finite:
+     * an overflow is the model leaving its domain, and the FMU stays at the
+     * step's start as for any other refused step */
+    DynState next = *s;
+    memcpy(next.y, y, sizeof y);
+    next.charge_ref = (DeaChargeRef){dea_trajectory_position(&tr, clock_end), tr.V_B};
+    next.time = t_end;
+    next.last_successful_time = t_end;
+    next.last_traj = tr;
+    next.last_h = h_clock;
+    next.tau_out = h_clock;
+    next.mode = M_STEP_COMPLETE;
+    int bad = -1;
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        if (!isfinite(y[i]) && bad < 0) bad = i;
+    if (bad >= 0) {
+        snprintf(c->msg, sizeof c->msg, "the solver state %d = %g is not finite at the step's end", bad, y[bad]);
+    } else if (compute_outputs(c, &next, &next.outputs, c->msg, sizeof c->msg) == 0) {
+        next.outputs_dirty = 0;
+        next.stale_warned = 0;
+        *s = next;
+        return check_warnings(c);
+    }
+    s->restart_pending = 1;
+    s->mode = M_STEP_FAILED;
+    LOG_DISCARD(c, "fmi2DoStep from t = %s s with h = %s s refused: %s; the FMU stays at t = %s s",
+                DEA_NUM(s->time), DEA_NUM(h), c->msg, DEA_NUM(s->time));
+    return fmi2Discard;
 }
 
 FMI2_Export fmi2Status fmi2CancelStep(fmi2Component component)
@@ -862,15 +973,101 @@ FMI2_Export fmi2Status fmi2GetStringStatus(fmi2Component component, const fmi2St
 
 /* ---- FMU state ------------------------------------------------------- */
 
-/* After a state is taken or restored the next step restarts the solver, so
- * that the run going on from the snapshot and a run restored from it are
- * identical bit for bit (CVODE's internal history cannot be saved). */
-static void after_restore(Instance *c)
+/* Whether a flag of the state is a flag. */
+static int is_flag(int v) { return v == 0 || v == 1; }
+
+/* Checks the content of a state as fmi2SetReal, fmi2SetupExperiment,
+ * fmi2ExitInitializationMode and fmi2DoStep check the values it holds:
+ * parameter ranges (and, once initialised, the model built from them),
+ * a finite solver state inside the domain, finite and ordered times,
+ * mode and flags in range, finite outputs.  Inputs may be anything a
+ * caller could have set (a non-finite one is refused by the next step).
+ * Builds the model into m; returns 0, or -1 with msg. */
+static int validate_state(Instance *c, const DynState *s, DeaModel *m, char *msg, size_t len)
 {
-    c->model_valid = 0;
+    if (!(s->mode & M_ANY) || (s->mode & (s->mode - 1)))
+        return snprintf(msg, len, "mode %d is not a mode of this FMU", s->mode), -1;
+    const int flags[] = {s->stop_time_defined, s->outputs_dirty, s->stale_warned, s->restart_pending,
+                         s->over_breakdown, s->tension_lost, s->terminated};
+    for (size_t i = 0; i < sizeof flags / sizeof flags[0]; ++i)
+        if (!is_flag(flags[i])) return snprintf(msg, len, "flag %zu = %d is neither false nor true", i, flags[i]), -1;
+    if (!(s->rtol >= 1e-14 && s->rtol <= 0.1))
+        return snprintf(msg, len, "tolerance = %g is out of range: allowed range is [1e-14, 0.1]", s->rtol), -1;
+    if (!(isfinite(s->start_time) && isfinite(s->time) && isfinite(s->last_successful_time)))
+        return snprintf(msg, len, "its times (start %g, now %g, last successful %g s) are not finite", s->start_time,
+                        s->time, s->last_successful_time), -1;
+    if (!(s->time >= s->start_time && s->last_successful_time >= s->start_time && s->last_successful_time <= s->time))
+        return snprintf(msg, len, "its times are out of order: start %s s, now %s s, last successful %s s",
+                        DEA_NUM(s->start_time), DEA_NUM(s->time), DEA_NUM(s->last_successful_time)), -1;
+    if (s->stop_time_defined && !(isfinite(s->stop_time) && s->stop_time >= s->start_time))
+        return snprintf(msg, len, "stopTime = %g is out of range: allowed range is [startTime = %g, inf)",
+                        s->stop_time, s->start_time), -1;
+    if (!(isfinite(s->tau_out) && s->tau_out >= 0.0 && isfinite(s->last_h) && s->last_h >= 0.0))
+        return snprintf(msg, len, "its output time %g s or last step %g s is out of range", s->tau_out, s->last_h), -1;
+    for (size_t i = 0; i < DEA_NVARS; ++i) {
+        const VarInfo *v = &DEA_VAR_TABLE[i];
+        const char *base;
+        if (v->causality == VC_PARAMETER) base = (const char *)&s->params;
+        else if (v->causality == VC_OUTPUT) base = (const char *)&s->outputs;
+        else continue;
+        const double value = v->type == VT_REAL ? *(const double *)(base + v->offset) : (double)*(const int *)(base + v->offset);
+        if (v->causality == VC_PARAMETER) {
+            if (dea_range_check(v->range, v->name, value, msg, len) != 0) return -1;
+        } else if (!isfinite(value) || (v->type == VT_INTEGER && value < 0.0)) {
+            return snprintf(msg, len, "output %s = %g is out of range: allowed range is a finite number%s", v->name, value,
+                            v->type == VT_INTEGER ? " >= 0" : ""), -1;
+        }
+    }
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        if (!isfinite(s->y[i])) return snprintf(msg, len, "solver state %d = %g is not finite", i, s->y[i]), -1;
+    /* before initialisation the parameters may still be mid-edit; a
+     * terminated instance may never have been initialised */
+    if (!(s->mode & M_RUNNING)) return 0;
+    if (dea_model_build(&s->params, m, msg, len) != 0) return -1;
+    const DeaTrajectory *tr = &s->last_traj;
+    if (!(isfinite(tr->t0) && isfinite(tr->x0) && isfinite(tr->v0) && isfinite(tr->a0) && isfinite(tr->V_B)))
+        return snprintf(msg, len, "its last trajectory is not finite"), -1;
+    if (!isfinite(s->charge_ref.V_B))
+        return snprintf(msg, len, "the voltage its charge refers to, %g V, is not finite", s->charge_ref.V_B), -1;
+    if (dea_position_check(m, s->charge_ref.x, "the position its charge refers to", msg, len) != 0) return -1;
+    (void)c;
+    return 0;
+}
+
+/* Installs a validated state: after a state is taken or restored the next
+ * step restarts the solver, so that the run going on from the snapshot and a
+ * run restored from it are identical bit for bit (CVODE's internal history
+ * cannot be saved). */
+static fmi2Status install_state(Instance *c, const char *fn, const DynState *s)
+{
+    DeaModel m;
+    if (validate_state(c, s, &m, c->msg, sizeof c->msg) != 0) {
+        LOG_ERR(c, "%s: the state is refused: %s; the instance is unchanged", fn, c->msg);
+        return fmi2Error;
+    }
+    const int running = (s->mode & M_RUNNING) != 0;
+    if (running) {
+        /* its outputs must be computable: a usable point gives finite outputs */
+        const DeaModel saved_model = c->model;
+        const int saved_valid = c->model_valid;
+        c->model = m;
+        DeaOutputs o;
+        const OutputPoint pt = output_point(s);
+        DeaInputs at = s->inputs;
+        at.x = pt.x, at.a = pt.a, at.V_B = pt.V_B;
+        if (inputs_usable(c, &at, c->msg, sizeof c->msg) && compute_outputs(c, s, &o, c->msg, sizeof c->msg) != 0) {
+            c->model = saved_model;
+            c->model_valid = saved_valid;
+            LOG_ERR(c, "%s: the state is refused: %s; the instance is unchanged", fn, c->msg);
+            return fmi2Error;
+        }
+    }
+    c->s = *s;
+    if (running) c->model = m;
+    c->model_valid = running;
     c->s.restart_pending = 1;
     c->s.outputs_dirty = 1;
-    if (c->s.mode & (M_RUNNING | M_TERMINATED)) ensure_model(c, "fmi2SetFMUstate");
+    return fmi2OK;
 }
 
 FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component component, fmi2FMUstate *FMUstate)
@@ -904,9 +1101,7 @@ FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component component, fmi2FMUstate FMU
         LOG_ERR(c, "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU");
         return fmi2Error;
     }
-    memcpy(&c->s, &saved->s, sizeof c->s);
-    after_restore(c);
-    return fmi2OK;
+    return install_state(c, "fmi2SetFMUstate", &saved->s);
 }
 
 FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component component, fmi2FMUstate *FMUstate)
@@ -1011,8 +1206,9 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component component,
         LOG_ERR(c, "fmi2DeSerializeFMUstate: blob is damaged (checksum mismatch)");
         return fmi2Error;
     }
-    if (!(s.mode & M_ANY) || (s.mode & (s.mode - 1))) {
-        LOG_ERR(c, "fmi2DeSerializeFMUstate: blob holds an invalid mode %d", s.mode);
+    DeaModel m;
+    if (validate_state(c, &s, &m, c->msg, sizeof c->msg) != 0) {
+        LOG_ERR(c, "fmi2DeSerializeFMUstate: the blob's state is refused: %s", c->msg);
         return fmi2Error;
     }
     SavedState *saved = *FMUstate ? (SavedState *)*FMUstate : malloc(sizeof *saved);

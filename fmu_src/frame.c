@@ -14,11 +14,20 @@ void frame_reach(const FrameParams *p, double *r_s_min, double *r_s_max)
     *r_s_max = p->r_r + p->r_c;
 }
 
-int frame_reaches(const FrameParams *p, double r_s)
+void frame_usable_reach(const FrameParams *p, double *r_s_min, double *r_s_max)
 {
     double lo, hi;
     frame_reach(p, &lo, &hi);
-    return r_s > lo && r_s < hi;
+    const double margin = FRAME_REACH_MARGIN * (p->r_c + p->r_r);
+    *r_s_min = lo + margin;
+    *r_s_max = hi - margin;
+}
+
+int frame_reaches(const FrameParams *p, double r_s)
+{
+    double lo, hi;
+    frame_usable_reach(p, &lo, &hi);
+    return r_s >= lo && r_s <= hi;
 }
 
 FrameKinematics frame_kinematics(const FrameParams *p, double r_s)

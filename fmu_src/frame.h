@@ -39,11 +39,25 @@ typedef struct {
 FrameReference frame_reference(const FrameParams *p);
 FrameState frame_state(const FrameParams *p, const FrameReference *ref, double r_s);
 
-/* Open interval of slider positions the model holds for: |r_r - r_c| < r_s <
- * r_r + r_c, and r_s > sqrt(r_c^2 - r_r^2) when the crank is longer than the
- * rod (eq. 26's branch, xi > 0). */
+/* Geometric reach of the linkage: the open interval |r_r - r_c| < r_s <
+ * r_r + r_c, narrowed to r_s > sqrt(r_c^2 - r_r^2) when the crank is longer
+ * than the rod (eq. 26's branch, xi > 0). */
 void frame_reach(const FrameParams *p, double *r_s_min, double *r_s_max);
-/* 1 if r_s lies strictly inside the reach. */
+
+/* Distance kept from the ends of the reach, as a fraction of r_c + r_r.
+ * At a distance d from an end the linkage is nearly folded or stretched:
+ * theta_c (or xi) is of order sqrt(d / L), so eq. (26)'s acos and eq. (29)'s
+ * xi lose digits as L/d (a relative error of about 4 eps L / d) and beta grows
+ * as sqrt(L / d), its derivative as (L / d)^1.5.  At d = 1e-6 L the
+ * kinematics are still accurate to about 1e-9, beta is within 1e3 of its
+ * mid-stroke size and d beta / dr_s within 1e9: finite and accurate, while a
+ * linkage sized to end exactly at the stroke (a sum of links that equals the
+ * stroke end up to rounding) is refused. */
+#define FRAME_REACH_MARGIN 1e-6
+/* The interval the model holds for: the reach with FRAME_REACH_MARGIN
+ * (r_c + r_r) taken off both ends. */
+void frame_usable_reach(const FrameParams *p, double *r_s_min, double *r_s_max);
+/* 1 if r_s lies inside the usable reach. */
 int frame_reaches(const FrameParams *p, double r_s);
 /* Position and velocity analysis, eqs. (26) and (29); r_s must be in reach. */
 FrameKinematics frame_kinematics(const FrameParams *p, double r_s);
