@@ -72,26 +72,26 @@
     X(203, "film.z_ref", REAL, PARAMETER, FIXED, EXACT, film.z_ref, "m", 0.0005, RANGE_POSITIVE, DEP_NONE, "Unstretched film thickness z'") \
     X(204, "film.lambda_p", REAL, PARAMETER, FIXED, EXACT, film.lambda_p, "1", 3.0, RANGE_AT_LEAST_ONE, DEP_NONE, "Width prestretch lambda_p") \
     X(205, "film.eps_r", REAL, PARAMETER, FIXED, EXACT, film.eps_r, "1", 4.5, RANGE_AT_LEAST_ONE, DEP_NONE, "Relative permittivity of the film") \
-    X(206, "film.m_eq", REAL, PARAMETER, FIXED, EXACT, film.m_eq, "kg", 2.7e-05, RANGE_POSITIVE, DEP_NONE, "Equivalent moving film mass m_EAF (eq. 30)") \
-    X(207, "film.E_breakdown", REAL, PARAMETER, FIXED, EXACT, film.E_breakdown, "V/m", 2.5e8, RANGE_POSITIVE, DEP_NONE, "Breakdown field (warning threshold)") \
+    X(206, "film.m_eq", REAL, PARAMETER, FIXED, EXACT, film.m_eq, "kg", 2.66e-05, RANGE_POSITIVE, DEP_NONE, "Equivalent moving film mass m_EAF (eq. 30)") \
+    X(207, "film.E_breakdown", REAL, PARAMETER, FIXED, EXACT, film.E_breakdown, "V/m", 300000000.0, RANGE_POSITIVE, DEP_NONE, "Breakdown field (warning threshold)") \
     X(208, "film.relaxed_at_start", BOOLEAN, PARAMETER, FIXED, EXACT, film.relaxed_at_start, "", 1, RANGE_BOOLEAN, DEP_NONE, "true: the film has rested at the initial x for ever; false: stretched to it the instant before") \
-    X(211, "elec.R_E", REAL, PARAMETER, FIXED, EXACT, elec.R_E, "Ohm", 1e5, RANGE_POSITIVE, DEP_NONE, "Electrode resistance, in series with the film") \
-    X(212, "elec.R_L", REAL, PARAMETER, FIXED, EXACT, elec.R_L, "Ohm", 2e11, RANGE_POSITIVE, DEP_NONE, "Leakage resistance, across the film") \
-    X(221, "ogden.mu1", REAL, PARAMETER, FIXED, EXACT, ogden.mu1, "Pa", 103800.0, RANGE_ANY, DEP_NONE, "Ogden modulus mu_1 (eq. 13)") \
-    X(222, "ogden.alpha1", REAL, PARAMETER, FIXED, EXACT, ogden.alpha1, "1", 1.788, RANGE_ANY, DEP_NONE, "Ogden exponent alpha_1 (eq. 13)") \
-    X(223, "ogden.mu2", REAL, PARAMETER, FIXED, EXACT, ogden.mu2, "Pa", 4.27, RANGE_ANY, DEP_NONE, "Ogden modulus mu_2 (eq. 13)") \
-    X(224, "ogden.alpha2", REAL, PARAMETER, FIXED, EXACT, ogden.alpha2, "1", 6.696, RANGE_ANY, DEP_NONE, "Ogden exponent alpha_2 (eq. 13)") \
-    X(231, "prony.c1", REAL, PARAMETER, FIXED, EXACT, prony.c1, "1", 0.397, RANGE_FRACTION, DEP_NONE, "Prony coefficient c_1 (eq. 14)") \
-    X(232, "prony.nu1", REAL, PARAMETER, FIXED, EXACT, prony.nu1, "1/s", 1.333, RANGE_POSITIVE, DEP_NONE, "Prony rate nu_1 (eq. 14)") \
-    X(233, "prony.c2", REAL, PARAMETER, FIXED, EXACT, prony.c2, "1", 0.381, RANGE_FRACTION, DEP_NONE, "Prony coefficient c_2 (eq. 14)") \
-    X(234, "prony.nu2", REAL, PARAMETER, FIXED, EXACT, prony.nu2, "1/s", 0.0754, RANGE_POSITIVE, DEP_NONE, "Prony rate nu_2 (eq. 14)") \
+    X(211, "elec.R_E", REAL, PARAMETER, FIXED, EXACT, elec.R_E, "Ohm", 100000.0, RANGE_POSITIVE, DEP_NONE, "Electrode resistance, in series with the film") \
+    X(212, "elec.R_L", REAL, PARAMETER, FIXED, EXACT, elec.R_L, "Ohm", 200000000000.0, RANGE_POSITIVE, DEP_NONE, "Leakage resistance, across the film") \
+    X(221, "ogden.mu1", REAL, PARAMETER, FIXED, EXACT, ogden.mu1, "Pa", 315700.0, RANGE_ANY, DEP_NONE, "Ogden modulus mu_1 (eq. 13)") \
+    X(222, "ogden.alpha1", REAL, PARAMETER, FIXED, EXACT, ogden.alpha1, "1", 1.7, RANGE_ANY, DEP_NONE, "Ogden exponent alpha_1 (eq. 13)") \
+    X(223, "ogden.mu2", REAL, PARAMETER, FIXED, EXACT, ogden.mu2, "Pa", 2.903, RANGE_ANY, DEP_NONE, "Ogden modulus mu_2 (eq. 13)") \
+    X(224, "ogden.alpha2", REAL, PARAMETER, FIXED, EXACT, ogden.alpha2, "1", 6.07, RANGE_ANY, DEP_NONE, "Ogden exponent alpha_2 (eq. 13)") \
+    X(231, "prony.c1", REAL, PARAMETER, FIXED, EXACT, prony.c1, "1", 0.468, RANGE_FRACTION, DEP_NONE, "Prony coefficient c_1 (eq. 14)") \
+    X(232, "prony.nu1", REAL, PARAMETER, FIXED, EXACT, prony.nu1, "1/s", 2.08, RANGE_POSITIVE, DEP_NONE, "Prony rate nu_1 (eq. 14)") \
+    X(233, "prony.c2", REAL, PARAMETER, FIXED, EXACT, prony.c2, "1", 0.102, RANGE_FRACTION, DEP_NONE, "Prony coefficient c_2 (eq. 14)") \
+    X(234, "prony.nu2", REAL, PARAMETER, FIXED, EXACT, prony.nu2, "1/s", 0.177, RANGE_POSITIVE, DEP_NONE, "Prony rate nu_2 (eq. 14)") \
     X(241, "frame.enabled", BOOLEAN, PARAMETER, FIXED, EXACT, frame.enabled, "", 1, RANGE_BOOLEAN, DEP_NONE, "false: the film specimen alone, F_s = 0") \
-    X(242, "frame.r_c", REAL, PARAMETER, FIXED, EXACT, frame.r_c, "m", 0.0489, RANGE_POSITIVE, DEP_NONE, "Crank length") \
+    X(242, "frame.r_c", REAL, PARAMETER, FIXED, EXACT, frame.r_c, "m", 0.05292, RANGE_POSITIVE, DEP_NONE, "Crank length") \
     X(243, "frame.r_r", REAL, PARAMETER, FIXED, EXACT, frame.r_r, "m", 0.06, RANGE_POSITIVE, DEP_NONE, "Connecting-rod length") \
-    X(244, "frame.r_s0", REAL, PARAMETER, FIXED, EXACT, frame.r_s0, "m", 0.0821, RANGE_POSITIVE, DEP_NONE, "Slider position where the joints are undeflected") \
-    X(245, "frame.K1", REAL, PARAMETER, FIXED, EXACT, frame.K1, "N.m/rad", 0.0172, RANGE_NONNEGATIVE, DEP_NONE, "Stiffness of the crank-ground joint (eq. 33)") \
-    X(246, "frame.K2", REAL, PARAMETER, FIXED, EXACT, frame.K2, "N.m/rad", 0.0025, RANGE_NONNEGATIVE, DEP_NONE, "Stiffness of the crank-rod joint (eq. 33)") \
-    X(247, "frame.K3", REAL, PARAMETER, FIXED, EXACT, frame.K3, "N.m/rad", 0.331, RANGE_NONNEGATIVE, DEP_NONE, "Stiffness of the rod-slider joint (eq. 33)") \
+    X(244, "frame.r_s0", REAL, PARAMETER, FIXED, EXACT, frame.r_s0, "m", 0.1119, RANGE_POSITIVE, DEP_NONE, "Slider position where the joints are undeflected") \
+    X(245, "frame.K1", REAL, PARAMETER, FIXED, EXACT, frame.K1, "N.m/rad", 0.06568, RANGE_NONNEGATIVE, DEP_NONE, "Stiffness of the crank-ground joint (eq. 33)") \
+    X(246, "frame.K2", REAL, PARAMETER, FIXED, EXACT, frame.K2, "N.m/rad", 0.0, RANGE_NONNEGATIVE, DEP_NONE, "Stiffness of the crank-rod joint (eq. 33)") \
+    X(247, "frame.K3", REAL, PARAMETER, FIXED, EXACT, frame.K3, "N.m/rad", 0.1705, RANGE_NONNEGATIVE, DEP_NONE, "Stiffness of the rod-slider joint (eq. 33)") \
     X(248, "frame.m_s", REAL, PARAMETER, FIXED, EXACT, frame.m_s, "kg", 0.01, RANGE_POSITIVE, DEP_NONE, "Slider (platform) mass (eq. 30)") \
     X(251, "g", REAL, PARAMETER, FIXED, EXACT, g, "m/s2", 0.0, RANGE_ANY, DEP_NONE, "Gravity along x, entering as (m_s + m_eq)(a + g) (eq. 30); 0 neglects it") \
     X(301, "solver.max_steps", INTEGER, PARAMETER, FIXED, EXACT, solver.max_steps, "", 100000, RANGE_COUNT, DEP_NONE, "Most CVODE steps within one fmi2DoStep") \

@@ -295,7 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
     cc.set_defaults(func=cmd_crosscheck)
 
     ds = sub.add_parser("design", help="design the compliant frame for a flat thrust and dimension its hinges")
-    ds.add_argument("--voltage", type=float, default=4000.0, help="V (default 4000)")
+    ds.add_argument("--voltage", type=float, default=6000.0, help="V (default 6000, as in the seed)")
     ds.add_argument("--range", type=float, nargs=2, default=(19.0, 33.0), metavar=("X_MIN", "X_MAX"), help="mm")
     ds.add_argument("--speed", type=float, default=0.8, help="peak speed of the opening, mm/s (default 0.8)")
     ds.add_argument("--state", default="on", help="on (opening under voltage) or off (closing at 0 V)")

@@ -235,7 +235,7 @@ def film_force_along_cycle(act: Actuator, voltage: float, v_max: float) -> tuple
     return res, t_open
 
 
-def design_frame(params: ParamSource = None, voltage: float = 4000.0, x_range: tuple[float, float] = (19 * MM, 33 * MM),
+def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: tuple[float, float] = (19 * MM, 33 * MM),
                  v_max: float = 0.8 * MM, state: str = "on", target: float | None = None, max_link: float = 0.060,
                  stroke: tuple[float, float] = (14 * MM, 36 * MM), seed: int = 1, maxiter: int = 60,
                  fmu: str | Path | None = None, E: float = 206e9, nu: float = 0.3, allowable: float = 1000e6,

@@ -53,7 +53,7 @@ def ramp_hold_motion(speed: float, x_start: float = 14 * MM, x_peak: float = 36 
     return MotionProfile(x_start).ramp(x_peak, speed).hold(hold).ramp(x_back, back_speed).hold(hold)
 
 
-def work_cycle_profiles(v_max: float = 0.8 * MM, voltage: float = 4000.0, x_min: float = 14 * MM,
+def work_cycle_profiles(v_max: float = 0.8 * MM, voltage: float = 6000.0, x_min: float = 14 * MM,
                         x_max: float = 36 * MM, accel_time: float = 0.5,
                         t_rest: float = 0.0) -> tuple[MotionProfile, VoltageProfile, float]:
     """Work cycle (seed Fig. 16): after `t_rest` at rest and 0 V, the voltage
@@ -175,7 +175,7 @@ def ramp_hold(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.1, 0.5, 1.0, 5.
 
 
 def work_cycle(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.4, 0.8, 2.0, 5.0, 10.0),
-               voltage: float = 4000.0, x_range_mm: tuple[float, float] = (19.0, 33.0), dt: float = 0.01,
+               voltage: float = 6000.0, x_range_mm: tuple[float, float] = (19.0, 33.0), dt: float = 0.01,
                progress: bool = False) -> ScenarioOutput:
     """Opening under voltage, closing at 0 V, at several peak speeds (Fig. 17);
     Delta F_f (closing OFF minus opening ON force at the same x) against speed."""
@@ -202,7 +202,7 @@ def work_cycle(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.4, 0.8, 2.0, 5
     return ScenarioOutput("work-cycle", runs, summary)
 
 
-def thrust(act: Actuator, v_max_mm_s: float = 0.8, voltage: float = 4000.0,
+def thrust(act: Actuator, v_max_mm_s: float = 0.8, voltage: float = 6000.0,
            x_range_mm: tuple[float, float] = (19.0, 33.0), band_N: float | None = None, dt: float = 0.01,
            progress: bool = False) -> ScenarioOutput:
     """F_f and the available thrust F_a against x with the frame (Fig. 18): the

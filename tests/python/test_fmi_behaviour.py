@@ -251,13 +251,13 @@ def test_breakdown_and_lost_tension_warn_once_per_crossing(fmu_path):
     try:
         assert f.init(params={"film.E_breakdown": 8e7, "frame.enabled": False}, inputs={"x": 0.02}) == OK
         t = 0.0
-        for V in (4000.0, 4000.0, 4000.0, 0.0, 0.0, 4000.0, 4000.0):
+        for V in (10000.0, 10000.0, 10000.0, 0.0, 0.0, 10000.0, 10000.0):
             f.set_real({"V_B": V, "x": 0.02})
             assert f.step(t, 0.01) in (OK, WARNING)
             t += 0.01
         breakdown = [m for s, c, m in f.log if c == "logStatusWarning" and "E_breakdown" in m]
         assert len(breakdown) == 2, f.log  # two crossings, two warnings
         tension = [m for s, c, m in f.log if c == "logStatusWarning" and "lost tension" in m]
-        assert len(tension) == 2, f.log  # 4 kV at 20 mm: F_em outweighs the relaxed film, twice
+        assert len(tension) == 2, f.log  # 10 kV at 20 mm: F_em outweighs the relaxed film, twice
     finally:
         f.free()

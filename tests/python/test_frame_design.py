@@ -93,7 +93,7 @@ def test_design_at_the_defaults_reaches_the_band(designed):
 def test_reported_band_equals_a_fresh_fmu_run_with_the_frame_json(designed, fmu_path):
     out, _ = designed
     doc = json.loads(out.read_text())
-    res = simulate_with_frame(doc["values"], {}, 4000.0, 0.8 * MM, fmu_path)
+    res = simulate_with_frame(doc["values"], {}, doc["design"]["voltage_V"], 0.8 * MM, fmu_path)
     mean, lo, hi = thrust_band(res, "on", (19 * MM, 33 * MM))
     assert hi - lo == doc["design"]["band_N"]
     assert mean == doc["design"]["mean_N"]

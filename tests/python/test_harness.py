@@ -150,7 +150,7 @@ def test_cli_exit_codes_and_readable_errors(tmp_path):
     r = run_cli("run", "thrust", "--param", "elec.R_E=abc", "--out", str(tmp_path), "--quiet")
     assert r.returncode == 2 and "not a number" in r.stderr
     r = run_cli("run", "thrust", "--param", "prony.c1=0.9", "--out", str(tmp_path), "--quiet")
-    assert r.returncode == 1 and "prony.c1 + prony.c2 = 1.281" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 1 and "prony.c1 + prony.c2 = 1.002" in r.stderr and "Traceback" not in r.stderr
     r = run_cli("run", "thrust", "--params", str(tmp_path / "missing.json"), "--out", str(tmp_path))
     assert r.returncode == 2 and "cannot read parameters" in r.stderr
     r = run_cli("run", "thrust", "--params", str(PARAMS), "--param", "elec.R_E=2e5", "--out", str(tmp_path), "--quiet")

@@ -14,6 +14,8 @@ import pytest
 
 from deasim.sweep import Spec, run_dask, run_serial, write_results
 
+DEFAULTS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+
 SPEC = {
     "scenario": "thrust",
     "scenario_args": {"v_max_mm_s": 2.0},
@@ -68,8 +70,8 @@ def test_monte_carlo_draws_are_seeded_and_relative(fmu_path):
            "samples": 200, "seed": 7, "summaries": ["on_thrust_band_N"]}
     a, b = Spec.from_dict(doc).points(), Spec.from_dict(doc).points()
     assert a == b
-    k1 = np.array([p["frame.K1"] for p in a]) / 0.0172 - 1
-    k3 = np.array([p["frame.K3"] for p in a]) / 0.331 - 1
+    k1 = np.array([p["frame.K1"] for p in a]) / DEFAULTS["frame.K1"] - 1
+    k3 = np.array([p["frame.K3"] for p in a]) / DEFAULTS["frame.K3"] - 1
     assert abs(np.std(k1) - 0.05) < 0.01 and np.max(np.abs(k3)) <= 0.1
     assert Spec.from_dict({**doc, "seed": 8}).points() != a
 
