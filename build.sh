@@ -77,7 +77,7 @@ test)
         ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" "$PY" -m pytest -q -p no:cacheprovider \
         tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
-        tests/python/test_call_sequences.py tests/python/test_instances.py
+        tests/python/test_call_sequences.py tests/python/test_instances.py tests/python/test_never_nan.py
     ;;
 bench)
     "$PY" -m deasim bench --fit

@@ -17,14 +17,14 @@ double dea_trajectory_velocity(const DeaTrajectory *tr, double t)
     return tr->v0 + tr->a0 * (t - tr->t0);
 }
 
-void dea_trajectory_range(const DeaTrajectory *tr, double h, double *x_min, double *x_max)
+void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, double *x_min, double *x_max)
 {
-    const double x_end = dea_trajectory_position(tr, tr->t0 + h);
-    double lo = fmin(tr->x0, x_end), hi = fmax(tr->x0, x_end);
-    if (tr->a0 != 0.0) { /* the parabola's vertex, where v vanishes inside the step */
-        const double tau = -tr->v0 / tr->a0;
-        if (tau > 0.0 && tau < h) {
-            const double x_v = dea_trajectory_position(tr, tr->t0 + tau);
+    const double x_a = dea_trajectory_position(tr, t_from), x_b = dea_trajectory_position(tr, t_to);
+    double lo = fmin(x_a, x_b), hi = fmax(x_a, x_b);
+    if (tr->a0 != 0.0) { /* the parabola's vertex, where v vanishes inside the interval */
+        const double t_v = tr->t0 - tr->v0 / tr->a0;
+        if (t_v > t_from && t_v < t_to) {
+            const double x_v = dea_trajectory_position(tr, t_v);
             lo = fmin(lo, x_v);
             hi = fmax(hi, x_v);
         }
@@ -319,7 +319,7 @@ double dea_voltage_limit(const DeaModel *m, double x_max)
     const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
     const double ln_y_p = log(m->geom.lambda_p * m->geom.y_ref);
     const double ln_maxwell = log(m->geom.eps) + ln_y_p - log(film_thickness(&m->geom, x_max)); /* eps y_p / z */
-    const double ln_power = -log(m->circ.R_E);
+    const double ln_power = -log(fmin(m->circ.R_E, m->circ.R_L)); /* V^2/R_E from the source, V^2/R_L leaking */
     const double ln_energy = log(0.5 * film_capacitance(&m->geom, x_max));
     const double ln_coef = fmax(ln_maxwell, fmax(ln_power, ln_energy));
     return exp(0.5 * (ln_limit - ln_coef));

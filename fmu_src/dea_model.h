@@ -104,16 +104,19 @@ typedef struct {
     double x, V_B;
 } DeaChargeRef;
 
-/* The position imposed within one communication step, from its start t0:
- * x(t) = x0 + v0 tau + a0 tau^2 / 2 with tau = t - t0; V_B held. */
+/* The position imposed over one or more communication steps, from its
+ * anchor t0 (the start of the step that began it): x(t) = x0 + v0 tau +
+ * a0 tau^2 / 2 with tau = t - t0; V_B held.  Steps whose inputs continue it
+ * keep the anchor, so that the position is computed from the same polynomial
+ * throughout and no rounding accumulates from step to step. */
 typedef struct {
     double t0, x0, v0, a0, V_B;
 } DeaTrajectory;
 
 double dea_trajectory_position(const DeaTrajectory *tr, double t);
 double dea_trajectory_velocity(const DeaTrajectory *tr, double t);
-/* Smallest and largest position over [t0, t0 + h]. */
-void dea_trajectory_range(const DeaTrajectory *tr, double h, double *x_min, double *x_max);
+/* Smallest and largest position over [t_from, t_to]. */
+void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, double *x_min, double *x_max);
 
 /* The physical range of one parameter, as declared in the variable table. */
 typedef enum {
@@ -161,7 +164,8 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
  * message naming the allowed range, or the parameter that narrows it. */
 int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len);
 /* The largest |V_B| for which the Maxwell force (eq. 7), the source power
- * V_B^2 / R_E and the electrostatic energy C V_B^2 / 2 stay within
+ * V_B^2 / R_E, the leakage V_B^2 / R_L and the electrostatic energy
+ * C V_B^2 / 2 stay within
  * DEA_MAGNITUDE_LIMIT at positions up to x_max. */
 double dea_voltage_limit(const DeaModel *m, double x_max);
 

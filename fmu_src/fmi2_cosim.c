@@ -85,14 +85,15 @@ typedef struct {
     double start_time, stop_time, rtol;
     int stop_time_defined;
     int mode;
-    /* outputs are evaluated at tau_out on the trajectory of the inputs:
-     * h after a step, 0 once x, v or a has been set */
+    /* outputs are evaluated at tau_out past the anchor of the last step's
+     * trajectory after a step, and at the inputs (tau_out = 0) once x, v or a
+     * has been set */
     double tau_out;
     int outputs_dirty;
     int stale_warned; /* "outputs not updated" said once until the inputs change */
     /* the last step's trajectory, to tell a continuation from a jump */
     DeaTrajectory last_traj; /* on the FMU's clock, as the solver sees it */
-    double last_h;
+    double last_h;           /* clock length of the last step */
     int restart_pending;
     int over_breakdown, tension_lost; /* for one warning per crossing */
     int terminated;
@@ -272,7 +273,7 @@ static int voltage_usable(Instance *c, double V_B, double x_max, char *msg, size
     if (fabs(V_B) <= limit) return 1;
     snprintf(msg, len,
              "input V_B = %s V is out of range: allowed range is [-%s, %s] V at x up to %s m (beyond it "
-             "the Maxwell force of eq. 7, the source power V_B^2 / R_E or the stored energy C V_B^2 / 2 "
+             "the Maxwell force of eq. 7, the power V_B^2 / R_E or V_B^2 / R_L or the stored energy C V_B^2 / 2 "
              "exceeds 2^1000)",
              DEA_NUM(V_B), DEA_BOUND(limit), DEA_BOUND(limit), DEA_NUM(x_max));
     return 0;
@@ -574,6 +575,11 @@ FMI2_Export fmi2Status fmi2GetReal(fmi2Component component, const fmi2ValueRefer
             if (s > status) status = s;
         }
         value[i] = *(const double *)var_address(c, v);
+        if (!isfinite(value[i])) { /* only an input can be: as the caller set it */
+            LOG_WARN(c, "fmi2GetReal: input %s = %g is not finite (as set); fmi2DoStep will refuse it", v->name,
+                     value[i]);
+            status = fmi2Warning;
+        }
     }
     return status;
 }
@@ -758,7 +764,9 @@ static double clock_tick(double t)
  * the clock, the master's profile on its own times).  Within that, a master
  * that interpolates a constant between table rows or evaluates its profile
  * with another formula continues the step; the step then follows the
- * master's values, so nothing accumulates.  Anything more is a jump, in a as
+ * last trajectory, from its own anchor: the solver sees the same polynomial
+ * whichever master drives it, and nothing accumulates from step to step.
+ * Anything more is a jump, in a as
  * much as in x or V_B: the BDF history of the last trajectory does not
  * describe the new one (a jump in a breaks the smoothness of dC/dt in eq. 4,
  * and the error test on the charge deficit, whose absolute tolerance
@@ -767,14 +775,14 @@ static double clock_tick(double t)
 static int continue_last_step(const DynState *s, const DeaTrajectory *tr)
 {
     const DeaTrajectory *p = &s->last_traj;
-    const double tau = s->last_h;
-    const double x_end = dea_trajectory_position(p, p->t0 + tau);
-    const double v_end = dea_trajectory_velocity(p, p->t0 + tau);
-    const double tick = clock_resolution(p->t0 + tau);
-    const double x_round = fmax(fabs(x_end), fabs(p->x0) + fabs(p->v0 * tau) + fabs(0.5 * p->a0 * tau * tau));
-    const double v_round = fmax(fabs(v_end), fabs(p->v0) + fabs(p->a0 * tau));
-    return fabs(tr->x0 - x_end) <= rounding_tolerance(x_round) + fabs(v_end) * tick &&
-           fabs(tr->v0 - v_end) <= rounding_tolerance(v_round) + fabs(p->a0) * tick &&
+    const double tau = tr->t0 - p->t0; /* the new step starts here on the last trajectory */
+    const double x_now = dea_trajectory_position(p, tr->t0);
+    const double v_now = dea_trajectory_velocity(p, tr->t0);
+    const double tick = clock_resolution(tr->t0);
+    const double x_round = fmax(fabs(x_now), fabs(p->x0) + fabs(p->v0 * tau) + fabs(0.5 * p->a0 * tau * tau));
+    const double v_round = fmax(fabs(v_now), fabs(p->v0) + fabs(p->a0 * tau));
+    return fabs(tr->x0 - x_now) <= rounding_tolerance(x_round) + fabs(v_now) * tick &&
+           fabs(tr->v0 - v_now) <= rounding_tolerance(v_round) + fabs(p->a0) * tick &&
            same_to_rounding(tr->a0, p->a0, fmax(fabs(tr->a0), fabs(p->a0))) &&
            same_to_rounding(tr->V_B, p->V_B, fmax(fabs(tr->V_B), fabs(p->V_B)));
 }
@@ -819,11 +827,18 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Discard;
     }
 
+    if (!inputs_usable(c, &s->inputs, c->msg, sizeof c->msg)) {
+        LOG_DISCARD(c, "fmi2DoStep at t = %s s refused: %s", DEA_NUM(s->time), c->msg);
+        s->mode = M_STEP_FAILED;
+        return fmi2Discard;
+    }
+    /* the inputs start a new trajectory here, or continue the last one */
     DeaTrajectory tr = {clock_start, s->inputs.x, s->inputs.v, s->inputs.a, s->inputs.V_B};
+    const int continuous = !s->restart_pending && continue_last_step(s, &tr);
+    if (continuous) tr = s->last_traj;
     double x_min, x_max;
-    dea_trajectory_range(&tr, h_clock, &x_min, &x_max);
-    if (!inputs_usable(c, &s->inputs, c->msg, sizeof c->msg) ||
-        dea_position_check(&c->model, x_min, "x (smallest position within the step)", c->msg,
+    dea_trajectory_range(&tr, clock_start, clock_end, &x_min, &x_max);
+    if (dea_position_check(&c->model, x_min, "x (smallest position within the step)", c->msg,
                            sizeof c->msg) != 0 ||
         dea_position_check(&c->model, x_max, "x (largest position within the step)", c->msg,
                            sizeof c->msg) != 0 ||
@@ -833,7 +848,6 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
         return fmi2Discard;
     }
 
-    const int continuous = !s->restart_pending && continue_last_step(s, &tr);
     if (!continuous) {
         /* q is continuous across a jump of x or V_B: re-express the deficit */
         const DeaChargeRef start = {tr.x0, tr.V_B};
@@ -871,7 +885,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
     next.last_successful_time = t_end;
     next.last_traj = tr;
     next.last_h = h_clock;
-    next.tau_out = h_clock;
+    next.tau_out = clock_end - tr.t0;
     next.mode = M_STEP_COMPLETE;
     int bad = -1;
     for (int i = 0; i < DEA_NSTATES; ++i)
@@ -1004,6 +1018,8 @@ static int validate_state(Instance *c, const DynState *s, DeaModel *m, char *msg
                         s->stop_time, s->start_time), -1;
     if (!(isfinite(s->tau_out) && s->tau_out >= 0.0 && isfinite(s->last_h) && s->last_h >= 0.0))
         return snprintf(msg, len, "its output time %g s or last step %g s is out of range", s->tau_out, s->last_h), -1;
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        if (!isfinite(s->y[i])) return snprintf(msg, len, "solver state %d = %g is not finite", i, s->y[i]), -1;
     for (size_t i = 0; i < DEA_NVARS; ++i) {
         const VarInfo *v = &DEA_VAR_TABLE[i];
         const char *base;
@@ -1013,13 +1029,13 @@ static int validate_state(Instance *c, const DynState *s, DeaModel *m, char *msg
         const double value = v->type == VT_REAL ? *(const double *)(base + v->offset) : (double)*(const int *)(base + v->offset);
         if (v->causality == VC_PARAMETER) {
             if (dea_range_check(v->range, v->name, value, msg, len) != 0) return -1;
-        } else if (!isfinite(value) || (v->type == VT_INTEGER && value < 0.0)) {
-            return snprintf(msg, len, "output %s = %g is out of range: allowed range is a finite number%s", v->name, value,
-                            v->type == VT_INTEGER ? " >= 0" : ""), -1;
+        } else if (!isfinite(value)) {
+            return snprintf(msg, len, "output %s = %g is not finite", v->name, value), -1;
+        } else if (v->type == VT_INTEGER && value < 0.0) {
+            return snprintf(msg, len, "counter %s = %g is out of range: allowed range is integers >= 0", v->name,
+                            value), -1;
         }
     }
-    for (int i = 0; i < DEA_NSTATES; ++i)
-        if (!isfinite(s->y[i])) return snprintf(msg, len, "solver state %d = %g is not finite", i, s->y[i]), -1;
     /* before initialisation the parameters may still be mid-edit; a
      * terminated instance may never have been initialised */
     if (!(s->mode & M_RUNNING)) return 0;

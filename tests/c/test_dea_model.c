@@ -60,6 +60,31 @@ int main(void)
     CHECK(dea_position_check(&m, 0.2, "x", msg, sizeof msg) != 0 && strstr(msg, "reaches"));
     CHECK(dea_position_check(&m, NAN, "x", msg, sizeof msg) != 0);
 
+    /* the domain: the usable reach, inside the film's finite range */
+    CHECK(m.x_min > 0.0489 * 0 + (0.06 - 0.0489) && m.x_max < 0.06 + 0.0489);
+    CHECK(m.film_x_min < m.x_min && m.film_x_max > m.x_max);
+    /* the film's finite range: a power of eq. (13) reaches the limit at its ends */
+    b = p, b.frame.enabled = 0;
+    CHECK(dea_model_build(&b, &m, msg, sizeof msg) == 0);
+    const double lam_hi = m.film_x_max / b.film.x_ref;
+    const double top = fmax(b.ogden.mu1 * pow(lam_hi, b.ogden.alpha1), b.ogden.mu2 * pow(lam_hi, b.ogden.alpha2));
+    CHECK(top <= DEA_MAGNITUDE_LIMIT * (1 + 1e-9) && top >= DEA_MAGNITUDE_LIMIT * 0.999);
+    CHECK(dea_position_check(&m, 1e300, "x", msg, sizeof msg) != 0 && strstr(msg, "allowed range is ["));
+    CHECK(dea_position_check(&m, 1e-300, "x", msg, sizeof msg) != 0 && strstr(msg, "lambda"));
+    /* an exponent that overflows over the frame's reach names its bound */
+    b = p, b.ogden.alpha2 = 500.0;
+    CHECK(refused(b, "ogden.alpha2 = 500 is out of range: allowed range is [0, "));
+    /* the Maxwell stress at breakdown bounds the permittivity */
+    b = p, b.film.eps_r = 1e300;
+    CHECK(refused(b, "film.eps_r = 1e+300 and film.E_breakdown"));
+    /* the voltage limit: the Maxwell force, power and energy stay within 2^1000 */
+    CHECK(dea_model_build(&p, &m, msg, sizeof msg) == 0);
+    const double V_max = dea_voltage_limit(&m, 0.036);
+    const double z36 = film_thickness(&m.geom, 0.036);
+    const double per_v2 = fmax(m.geom.eps * m.geom.lambda_p * m.geom.y_ref / z36,
+                               fmax(1.0 / m.circ.R_E, 0.5 * film_capacitance(&m.geom, 0.036)));
+    CHECK_CLOSE(per_v2 * V_max * V_max, DEA_MAGNITUDE_LIMIT, 1e-12, 0.0);
+
     /* initial state: electrical steady state and a relaxed film */
     DeaInputs in = {4000.0, 0.02, 0.0, 0.0};
     double y[DEA_NSTATES], ydot[DEA_NSTATES];
@@ -99,7 +124,7 @@ int main(void)
     /* trajectory range includes the parabola's vertex */
     DeaTrajectory up = {1.0, 0.02, 0.01, -0.02, 0.0};
     double lo, hi;
-    dea_trajectory_range(&up, 1.0, &lo, &hi);
+    dea_trajectory_range(&up, 1.0, 2.0, &lo, &hi);
     CHECK_CLOSE(hi, 0.02 + 0.01 * 0.5 - 0.5 * 0.02 * 0.25, 1e-14, 0.0);
     CHECK_CLOSE(lo, 0.02, 1e-14, 0.0);
 

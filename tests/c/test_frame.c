@@ -18,6 +18,19 @@ int main(void)
     CHECK(frame_reaches(&FR, 0.014) && frame_reaches(&FR, 0.036));
     CHECK(!frame_reaches(&FR, 0.01) && !frame_reaches(&FR, 0.11) && !frame_reaches(&FR, lo));
 
+    /* the usable reach keeps FRAME_REACH_MARGIN (r_c + r_r) from both ends */
+    double ulo, uhi;
+    frame_usable_reach(&FR, &ulo, &uhi);
+    CHECK_CLOSE(ulo, lo + FRAME_REACH_MARGIN * (FR.r_c + FR.r_r), 1e-15, 0.0);
+    CHECK_CLOSE(uhi, hi - FRAME_REACH_MARGIN * (FR.r_c + FR.r_r), 1e-15, 0.0);
+    CHECK(frame_reaches(&FR, ulo) && frame_reaches(&FR, uhi));
+    CHECK(!frame_reaches(&FR, nextafter(hi, 0.0)) && !frame_reaches(&FR, nextafter(lo, 1.0)));
+    /* at the margin eq. (29) is finite and still agrees with the loop closure */
+    const FrameKinematics ke = frame_kinematics(&FR, uhi);
+    CHECK(isfinite(ke.beta_c) && isfinite(ke.beta_r));
+    CHECK_CLOSE(ke.beta_c, CENTRAL_DIFF(theta_c_of, uhi, 1e-11), 1e-4, 0.0);
+    CHECK(isfinite(frame_spring_force(&FR, uhi)) && isfinite(frame_spring_force(&FR, ulo)));
+
     for (double r_s = 0.012; r_s < 0.108; r_s += 0.004) {
         const FrameKinematics k = frame_kinematics(&FR, r_s);
         /* eq. (26): loop closure with the slider on the line through the pivot */
@@ -37,6 +50,7 @@ int main(void)
     CHECK_CLOSE(lo, 0.04, 1e-15, 0.0);
     CHECK_CLOSE(hi, 0.08, 1e-15, 0.0);
     CHECK(!frame_reaches(&longc, 0.03) && frame_reaches(&longc, 0.041));
+    CHECK(!frame_reaches(&longc, nextafter(0.04, 1.0))); /* one ulp past the fold: inside the margin */
     const FrameKinematics kl = frame_kinematics(&longc, 0.05);
     CHECK(cos(kl.theta_r) > 0.0);
     CHECK_CLOSE(longc.r_c * cos(kl.theta_c) + longc.r_r * cos(kl.theta_r), 0.05, 1e-13, 0.0);
