@@ -22,6 +22,10 @@ command -v make >/dev/null 2>&1 || need_apt+=(make)
 { [ -f /usr/include/cvode/cvode.h ] && compgen -G "/usr/lib/*/libsundials_cvode.a" >/dev/null; } || need_apt+=(libsundials-dev)
 command -v python3 >/dev/null 2>&1 || need_apt+=(python3)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt+=(python3-venv)
+# the report page of `deasim paper` is checked in a real browser when tests run
+if [ "${1:-build}" = test ]; then
+    command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
+fi
 if [ ${#need_apt[@]} -gt 0 ]; then
     say "installing Debian packages: ${need_apt[*]}"
     if [ "$(id -u)" -ne 0 ]; then say "run as root to install them (apt-get)"; exit 1; fi

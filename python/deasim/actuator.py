@@ -8,9 +8,10 @@ import json
 import math
 import shutil
 import weakref
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Iterable, Iterator, Mapping, Sequence
 
 import numpy as np
 from fmpy import calloc, extract, free, read_model_description
@@ -160,6 +161,21 @@ class Actuator:
                 hint = f" (did you mean {', '.join(close)}?)" if close else ""
                 raise ValueError(f"unknown parameter {name!r}{hint}")
             self.params[name] = _coerce(var, value)
+
+    @contextmanager
+    def overridden(self, values: Mapping[str, Any]) -> Iterator["Actuator"]:
+        """Parameters changed for the runs inside the `with` block only; the
+        previous values come back afterwards, also after an exception:
+
+        >>> with act.overridden({"frame.enabled": False}):
+        ...     film_only = act.run(motion)
+        """
+        saved = dict(self.params)
+        try:
+            self.set_params(values)
+            yield self
+        finally:
+            self.params = saved
 
     def parameter_value(self, name: str) -> Any:
         """The value a run uses: the one set, or the FMU's default."""

@@ -1,10 +1,17 @@
-"""Command line: python -m deasim {run,demo,crosscheck,reference,bench} ..."""
+"""Command line: deasim (or python -m deasim) with the commands
+run (a named scenario), demo (the seed's main experiment and its claims),
+paper (every experiment of the seed, with a report page), reference
+(compare with or rewrite the committed reference results), crosscheck (an
+FMI cross-check folder), design (the compliant frame and its hinges), sweep
+(parameter studies on Dask), fit (film constants from measured data) and
+bench (benchmarks)."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -63,16 +70,12 @@ def format_summary(summary: dict[str, Any], indent: int = 2) -> str:
 
 
 def run_scenario(name: str, act: Actuator, out_dir: Path, quiet: bool, **kwargs: Any) -> ScenarioOutput:
-    from deasim.figures import write_figures
-
-    fn = SCENARIOS[name]
-    if "progress" in fn.__code__.co_varnames:
-        kwargs.setdefault("progress", not quiet)
-    result = fn(act, **kwargs)
+    scenario = SCENARIOS[name]
+    result = scenario(act, progress=not quiet, **kwargs)
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = result.write_csv(out_dir / f"{name}.csv")
     (out_dir / f"{name}_summary.json").write_text(json.dumps(result.summary, indent=2) + "\n")
-    figs = write_figures(result, out_dir)
+    figs = scenario.figures(result, out_dir)
     print(f"{name}: {csv_path}")
     for f in figs:
         print(f"  figure {f}")
@@ -107,19 +110,39 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
+    from deasim.paper import all_claims, summary_lines
+
     out = Path(args.out)
     with make_actuator(args) as act:
-        print("== work cycle at the defaults (4 kV, 14 -> 36 mm, closing at 0 V)")
-        run_scenario("work-cycle", act, out, args.quiet)
-        print("\n== thrust with the frame (4 kV, 0.8 mm/s peak speed)")
-        res = run_scenario("thrust", act, out, args.quiet)
+        v = 6000.0
+        print(f"== work cycles at the defaults ({v / 1000:g} kV opening 14 -> 36 mm, closing at 0 V; seed Figs. 16-17)")
+        outputs = {"work-cycle": run_scenario("work-cycle", act, out, args.quiet)}
+        print(f"\n== thrust with the frame ({v / 1000:g} kV, 0.8 mm/s peak speed; seed Fig. 18)")
+        res = outputs["thrust"] = run_scenario("thrust", act, out, args.quiet)
         print("\nthrust over the stroke:")
         print(thrust_table(res))
         s = res.summary
         print(f"\nON-state thrust over {s['x_range_mm'][0]:g}-{s['x_range_mm'][1]:g} mm: "
               f"{s['on_thrust_mean_N']:.3f} N, band {s['on_thrust_band_N']:.3f} N "
-              f"({s['on_thrust_band_percent']:.1f} % of the mean)")
-        print(f"figures and CSVs in {out.resolve()}")
+              f"({s['on_thrust_band_percent_of_F_ref']:.1f} % of the film's {s['F_ref_N']:.2f} N)")
+        for name in ("cyclic", "ramp-hold", "step-response"):
+            print(f"\n== {SCENARIOS[name].title}")
+            outputs[name] = run_scenario(name, act, out, args.quiet)
+        print("\n== the seed's claims")
+        for line in summary_lines(all_claims(act, outputs)):
+            print(line)
+        print(f"\nfigures and CSVs in {out.resolve()}")
+    return 0
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    from deasim.paper import summary_lines, write_paper
+
+    with make_actuator(args) as act:
+        page, claims = write_paper(args.out, act, progress=not args.quiet)
+    for line in summary_lines(claims):
+        print(line)
+    print(f"report: {page.resolve()}")
     return 0
 
 
@@ -183,9 +206,10 @@ def cmd_design(args: argparse.Namespace) -> int:
     print(f"frame: r_c = {1e3 * d.values['frame.r_c']:.3f} mm, r_r = {1e3 * d.values['frame.r_r']:.3f} mm, "
           f"r_s0 = {1e3 * d.values['frame.r_s0']:.3f} mm, K = {d.values['frame.K1']:.5g}, "
           f"{d.values['frame.K2']:.5g}, {d.values['frame.K3']:.5g} N.m/rad")
-    print(f"thrust from the FMU run with this frame: mean {d.mean_N:.4f} N, band {d.band_N:.4f} N "
-          f"({100 * d.band_N / abs(d.mean_N):.1f} %), min {d.min_N:.4f} N, max {d.max_N:.4f} N "
-          f"(search estimate {d.search_band_N:.4f} N)")
+    f_ref = d.settings["F_ref_N"]
+    print(f"thrust from the FMU run with this frame: mean {d.mean_N:.4f} N ({100 * d.mean_N / f_ref:+.1f} %), band "
+          f"{d.band_N:.4f} N ({100 * d.band_N / f_ref:.1f} % of the film's mean force F_ref = {f_ref:.3f} N), "
+          f"min {d.min_N:.4f} N, max {d.max_N:.4f} N (search estimate {d.search_band_N:.4f} N)")
     print(f"search: {d.seconds:.1f} s, {d.evaluations} linkage evaluations")
     print("hinges (two close-wound springs per joint, eq. 39):")
     for h in d.hinges:
@@ -197,7 +221,12 @@ def cmd_design(args: argparse.Namespace) -> int:
     figs = design_figures(d, film, speeds, out.parent)
     print("band against peak speed: " + ", ".join(f"{s:g} mm/s: {b:.3f} N" for s, b, _ in speeds))
     print(f"wrote {out}" + "".join(f"\n  figure {f}" for f in figs))
-    return 0 if all(h.ok for h in d.hinges) else 3
+    failed = [h.joint for h in d.hinges if not h.ok]
+    if failed:
+        print(f"design FAILED: no buildable hinge for {', '.join(failed)} (exit status 3)")
+        return 3
+    print("design succeeded: every joint is a buildable spring hinge or a plain pivot (exit status 0)")
+    return 0
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -206,7 +235,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}: allowed range is integers >= 1")
     where = f"the scheduler at {args.scheduler}" if args.scheduler else \
-        f"a local Dask cluster of {args.workers or __import__('os').cpu_count()} worker processes"
+        f"a local Dask cluster of {args.workers or os.cpu_count()} worker processes"
     print(f"sweep {args.spec} on {where}")
     from deasim.sweep import Spec
 
@@ -219,7 +248,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         same = all(a.get(k) == b.get(k) or (isinstance(a.get(k), float) and math.isnan(a[k]) and math.isnan(b[k]))
                    for a, b in zip(rows, one_rows) for k in a if k != "worker_pid")
         print(f"with 1 worker: {one:.2f} s; speed-up {one / wall:.2f} with "
-              f"{args.workers or __import__('os').cpu_count()} workers; results identical: {same}")
+              f"{args.workers or os.cpu_count()} workers; results identical: {same}")
     print(f"results in {Path(args.out).resolve()}: results.csv, results.parquet, one figure per varied parameter")
     return 0
 
@@ -273,16 +302,21 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("--params", metavar="FILE.json", help="parameters in the form of parameters.json")
         sp.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    r = sub.add_parser("run", help="run a named scenario: " + ", ".join(SCENARIOS))
+    r = sub.add_parser("run", help="run a named scenario: " + "; ".join(f"{k} ({v.title})" for k, v in SCENARIOS.items()))
     r.add_argument("name")
     r.add_argument("--out", default="out", help="output folder (default: out/)")
     common(r)
     r.set_defaults(func=cmd_run)
 
-    d = sub.add_parser("demo", help="work cycle and thrust at the defaults, with figures")
+    d = sub.add_parser("demo", help="the seed's work cycles and thrust at the defaults, figures and the claims table")
     d.add_argument("--out", default="out/demo")
     common(d)
     d.set_defaults(func=cmd_demo)
+
+    pa = sub.add_parser("paper", help="every experiment of the seed: one PNG per figure, CSVs, index.html")
+    pa.add_argument("--out", default="out/paper")
+    common(pa)
+    pa.set_defaults(func=cmd_paper)
 
     ref = sub.add_parser("reference", help="compare the scenarios with tests/reference/*.csv (--update rewrites them)")
     ref.add_argument("names", nargs="*", help="scenarios (default: all)")

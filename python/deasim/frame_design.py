@@ -76,11 +76,20 @@ def reaches(r_c: float, r_r: float, x_lo: float, x_hi: float, margin: float = RE
 # -- the inner linear program -----------------------------------------------------
 
 
+# a joint whose stiffness is below this fraction of the stiffest joint's adds
+# nothing the others cannot: it is built as a plain pivot (K = 0), and the
+# others are solved again without it
+NEGLIGIBLE_STIFFNESS = 1e-3
+
+
 def best_stiffness(basis: np.ndarray, f_film: np.ndarray, target: float | None,
-                   min_thrust: float | None = None) -> tuple[np.ndarray, float]:
+                   min_thrust: float | None = None, pivots: tuple[bool, bool, bool] = (False, False, False)
+                   ) -> tuple[np.ndarray, float]:
     """Stiffnesses K >= 0 (<= K_MAX) minimising max(F) - min(F) of
     F = f_film + K . basis (with F >= min_thrust if given: say 0 for an
-    actuator that keeps pulling), or max |F - target|; returns (K, objective)."""
+    actuator that keeps pulling), or max |F - target|; joints marked in
+    `pivots` are plain pivots (K = 0).  Returns (K, objective)."""
+    k_bounds = [(0.0, 0.0) if p else (0.0, K_MAX) for p in pivots]
     n = f_film.size
     if target is None:
         # variables K1, K2, K3, L, U: minimise U - L, L <= F_i <= U
@@ -88,14 +97,14 @@ def best_stiffness(basis: np.ndarray, f_film: np.ndarray, target: float | None,
         A = np.vstack([np.column_stack([basis.T, np.zeros(n), -np.ones(n)]),     # F_i - U <= 0
                        np.column_stack([-basis.T, np.ones(n), np.zeros(n)])])   # L - F_i <= 0
         b = np.concatenate([-f_film, f_film])
-        bounds = [(0, K_MAX)] * 3 + [(min_thrust, None), (None, None)]
+        bounds = k_bounds + [(min_thrust, None), (None, None)]
     else:
         # variables K1, K2, K3, e: minimise e, |F_i - target| <= e
         c = np.array([0, 0, 0, 1.0])
         A = np.vstack([np.column_stack([basis.T, -np.ones(n)]),
                        np.column_stack([-basis.T, -np.ones(n)])])
         b = np.concatenate([target - f_film, f_film - target])
-        bounds = [(0, K_MAX)] * 3 + [(0, None)]
+        bounds = k_bounds + [(0, None)]
     res = linprog(c, A_ub=A, b_ub=b, bounds=bounds, method="highs")
     if not res.success:
         return np.zeros(3), math.inf
@@ -213,7 +222,8 @@ class Design:
                      "of each joint (two close-wound springs, seed eq. 39).",
             "values": {**film_params, **self.values, "frame.enabled": True},
             "hinges": {h.joint: h.as_dict() for h in self.hinges},
-            "design": {"band_N": self.band_N, "band_percent": 100 * self.band_N / abs(self.mean_N),
+            "design": {"band_N": self.band_N, "band_percent_of_F_ref": 100 * self.band_N / self.settings["F_ref_N"],
+                       "mean_percent_of_F_ref": 100 * self.mean_N / self.settings["F_ref_N"],
                        "mean_N": self.mean_N, "min_N": self.min_N, "max_N": self.max_N,
                        "search_band_N": self.search_band_N, "seconds": self.seconds,
                        "evaluations": self.evaluations, **self.settings},
@@ -262,6 +272,7 @@ def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: t
     idx = np.flatnonzero(inr)
     idx = idx[np.unique(np.round(np.linspace(0, idx.size - 1, min(n_points, idx.size))).astype(int))]
     xs, f_film = x_all[idx], f_all[idx] + m_s * (a_all[idx] + g)
+    f_ref = float(np.mean(f_all[inr]))  # the film's mean force over the range: what the frame balances
     evals = 0
 
     def geometry(z: np.ndarray) -> tuple[float, float, float] | None:
@@ -299,8 +310,13 @@ def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: t
     if geo is None:
         raise RuntimeError("the search found no linkage that reaches the whole stroke")
     r_c, r_r, r_s0 = geo
-    K, search_obj = best_stiffness(stiffness_basis(r_c, r_r, r_s0, xs), f_film, target, min_thrust)
+    basis = stiffness_basis(r_c, r_r, r_s0, xs)
+    K, search_obj = best_stiffness(basis, f_film, target, min_thrust)
     K = np.maximum(K, 0.0)
+    pivots = tuple(bool(k <= NEGLIGIBLE_STIFFNESS * float(np.max(K))) for k in K)
+    if any(pivots) and not all(pivots):
+        K, search_obj = best_stiffness(basis, f_film, target, min_thrust, pivots)  # type: ignore[arg-type]
+        K = np.where(pivots, 0.0, np.maximum(K, 0.0))
     values = {"frame.r_c": r_c, "frame.r_r": r_r, "frame.r_s0": r_s0,
               "frame.K1": float(K[0]), "frame.K2": float(K[1]), "frame.K3": float(K[2])}
 
@@ -312,7 +328,8 @@ def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: t
               for name, k, t in zip(("K1 crank-ground", "K2 crank-rod", "K3 rod-slider"), K, theta)]
     settings = {"voltage_V": voltage, "x_range_mm": [1e3 * x_range[0], 1e3 * x_range[1]], "v_max_mm_s": 1e3 * v_max,
                 "state": state, "target_N": target, "min_thrust_N": min_thrust, "max_link_mm": 1e3 * max_link,
-                "objective": "band" if target is None else "max |F_a - target|", "search_objective_N": search_obj}
+                "objective": "band" if target is None else "max |F_a - target|", "search_objective_N": search_obj,
+                "F_ref_N": f_ref, "plain_pivots": [j + 1 for j, k in enumerate(K) if k == 0.0]}
     values = {k: float(v) for k, v in values.items()}
     return Design(values, hi_f - lo_f, mean, lo_f, hi_f, search_obj, hinges,
                   time.perf_counter() - t_start, evals, settings, verification)

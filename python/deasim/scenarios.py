@@ -1,9 +1,22 @@
 """The seed's experiments as named scenarios.
 
-Each scenario function takes an Actuator (whose parameters it leaves alone
-unless the experiment itself fixes one, as the ramp-hold test disables the
-frame) and returns a ScenarioOutput: the runs, and the summary numbers the
-CLI prints and the tests check against the runs' own data.
+A Scenario knows its run (a function of an Actuator and keyword arguments
+that returns a ScenarioOutput: the runs and the summary numbers), and its
+figures.  A scenario leaves the Actuator's parameters as they were: where the
+experiment itself fixes one (the film specimen alone: the frame disabled), it
+changes it for its own runs only (Actuator.overridden).
+
+How the seed's tests start, as the scenarios define them:
+- the film is "relaxed at start" (film.relaxed_at_start, the FMU's default):
+  it has rested at the first position for ever, so its stress there is the
+  relaxed c0 sigma_e.  The seed's specimen is preconditioned and then rests
+  before each test; its prestretch history (lambda_p = 3 in y, applied when
+  the film was glued) is part of the pure-shear state of eq. (1), not a
+  separate event;
+- t_rest is the time at rest at the first position, at 0 V, before a work
+  cycle's voltage step (default 0: the step at t = 0, as in Fig. 16);
+- the cyclic test of Fig. 13 starts from the virgin length x' = 5 mm, as
+  the seed's does, and is driven to 36 mm at 1 mm/s before cycling.
 """
 
 from __future__ import annotations
@@ -138,16 +151,17 @@ def fit_exponential_time_constant(t: np.ndarray, y: np.ndarray) -> float:
 
 # -- the scenarios ---------------------------------------------------------------
 
+FILM_ALONE = {"frame.enabled": False}  # the seed's material tests: the specimen without the frame
+
 
 def ramp_hold(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.1, 0.5, 1.0, 5.0, 10.0),
               voltage: float = 4000.0, dt: float = 0.05, progress: bool = False) -> ScenarioOutput:
-    """Film specimen alone (frame disabled): the ramp-hold test at each speed,
-    at 0 V and at `voltage` (applied before the motion starts)."""
-    saved = act.params.get("frame.enabled")
-    act.set_params({"frame.enabled": False})
+    """Film specimen alone (frame disabled): the ramp-hold test of Figs. 14-15
+    at each speed, at 0 V and at `voltage` (applied before the motion starts,
+    4 kV as in the seed): the Maxwell force is the difference of the two."""
     runs: dict[str, Result] = {}
     summary: dict[str, Any] = {"voltage_V": voltage, "speeds_mm_s": list(speeds_mm_s), "runs": {}}
-    try:
+    with act.overridden(FILM_ALONE):
         for s in speeds_mm_s:
             motion = ramp_hold_motion(s * MM)
             step = min(dt, 0.05 * MM / (s * MM))  # at least one sample per 0.05 mm of ramp
@@ -165,40 +179,43 @@ def ramp_hold(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.1, 0.5, 1.0, 5.
                 "final_F_ve_0V_N": float(r0["F_ve"][-1]),
                 "maxwell_at_36mm_N": float(maxwell[i_hold_end]),
                 "maxwell_vs_eq7_max_abs_N": float(np.max(np.abs(maxwell - r1["F_em"]))),
+                "min_F_f_N": float(min(np.min(r0["F_f"]), np.min(r1["F_f"]))),
             }
-    finally:
-        if saved is None:
-            act.params.pop("frame.enabled", None)
-        else:
-            act.params["frame.enabled"] = saved
     return ScenarioOutput("ramp-hold", runs, summary)
 
 
 def work_cycle(act: Actuator, speeds_mm_s: tuple[float, ...] = (0.4, 0.8, 2.0, 5.0, 10.0),
                voltage: float = 6000.0, x_range_mm: tuple[float, float] = (19.0, 33.0), dt: float = 0.01,
                progress: bool = False) -> ScenarioOutput:
-    """Opening under voltage, closing at 0 V, at several peak speeds (Fig. 17);
-    Delta F_f (closing OFF minus opening ON force at the same x) against speed."""
+    """Film specimen alone: opening under voltage, closing at 0 V, at several
+    peak speeds (Figs. 16-17); Delta F_f (closing OFF minus opening ON force
+    at the same x) against speed, and whether the film keeps its tension."""
     runs: dict[str, Result] = {}
     summary: dict[str, Any] = {"voltage_V": voltage, "x_range_mm": list(x_range_mm), "runs": {}}
     lo, hi = x_range_mm[0] * MM, x_range_mm[1] * MM
-    for s in speeds_mm_s:
-        motion, volts, t_open = work_cycle_profiles(s * MM, voltage)
-        step = min(dt, 0.05 * MM / (s * MM))  # at least one sample per 0.05 mm
-        res = act.run(motion, volts, dt=step, progress=progress)
-        res.meta["t_open"] = t_open
-        runs[f"{s:g}mm/s"] = res
-        op, cl = phase(res, 0.0, t_open), phase(res, t_open, res["time"][-1])
-        dF = delta_force(res["x"][op], res["F_f"][op], res["x"][cl], res["F_f"][cl])
-        xs = np.linspace(lo, hi, 57)
-        d = dF(xs)
-        summary["runs"][f"{s:g}"] = {
-            "delta_F_f_mean_N": float(np.mean(d)),
-            "delta_F_f_at_25mm_N": float(dF(np.array([25 * MM]))[0]),
-            "delta_F_f_min_N": float(np.min(d)),
-            "F_f_on_mean_N": band_over(res["x"][op], res["F_f"][op], lo, hi)[0],
-            "F_f_off_mean_N": band_over(res["x"][cl], res["F_f"][cl], lo, hi)[0],
-        }
+    with act.overridden(FILM_ALONE):
+        for s in speeds_mm_s:
+            motion, volts, t_open = work_cycle_profiles(s * MM, voltage)
+            step = min(dt, 0.05 * MM / (s * MM))  # at least one sample per 0.05 mm
+            res = act.run(motion, volts, dt=step, progress=progress)
+            res.meta["t_open"] = t_open
+            runs[f"{s:g}mm/s"] = res
+            op, cl = phase(res, 0.0, t_open), phase(res, t_open, res["time"][-1])
+            dF = delta_force(res["x"][op], res["F_f"][op], res["x"][cl], res["F_f"][cl])
+            xs = np.linspace(lo, hi, 57)
+            d = dF(xs)
+            closing_in_range = cl & (res["x"] >= lo - 1e-12) & (res["x"] <= hi + 1e-12)
+            summary["runs"][f"{s:g}"] = {
+                "delta_F_f_mean_N": float(np.mean(d)),
+                "delta_F_f_at_25mm_N": float(dF(np.array([25 * MM]))[0]),
+                "delta_F_f_min_N": float(np.min(d)),
+                "F_f_on_mean_N": band_over(res["x"][op], res["F_f"][op], lo, hi)[0],
+                "F_f_off_mean_N": band_over(res["x"][cl], res["F_f"][cl], lo, hi)[0],
+                "min_F_f_opening_N": float(np.min(res["F_f"][op | (res["time"] == 0.0)])),
+                "min_F_f_closing_in_range_N": float(np.min(res["F_f"][closing_in_range])),
+                "max_E_field_V_m": float(np.max(np.abs(res["E_field"]))),
+                "warnings": len(res.meta.get("warnings", [])),
+            }
     return ScenarioOutput("work-cycle", runs, summary)
 
 
@@ -206,16 +223,22 @@ def thrust(act: Actuator, v_max_mm_s: float = 0.8, voltage: float = 6000.0,
            x_range_mm: tuple[float, float] = (19.0, 33.0), band_N: float | None = None, dt: float = 0.01,
            progress: bool = False) -> ScenarioOutput:
     """F_f and the available thrust F_a against x with the frame (Fig. 18): the
-    thrust's mean and band over the range in each state, and the widest range
-    over which the ON-state thrust stays within `band_N` (default: the band
-    over x_range)."""
+    thrust's mean and band over the range in each state, as values and as a
+    percentage of F_ref (the mean ON-state film force over the range, the
+    film alone: the force the frame balances), and the widest range over
+    which the ON-state thrust stays within `band_N` (default: the band over
+    x_range)."""
     motion, volts, t_open = work_cycle_profiles(v_max_mm_s * MM, voltage)
     res = act.run(motion, volts, dt=dt, progress=progress)
     res.meta["t_open"] = t_open
+    with act.overridden(FILM_ALONE):
+        film = act.run(motion, volts, dt=dt, progress=progress)
+    film.meta["t_open"] = t_open
     lo, hi = x_range_mm[0] * MM, x_range_mm[1] * MM
     op, cl = phase(res, 0.0, t_open), phase(res, t_open, res["time"][-1])
     on_mean, on_min, on_max = band_over(res["x"][op], res["F_a"][op], lo, hi)
     off_mean, off_min, off_max = band_over(res["x"][cl], res["F_a"][cl], lo, hi)
+    f_ref = band_over(film["x"][op], film["F_f"][op], lo, hi)[0]
     band = band_N if band_N is not None else on_max - on_min
     w_lo, w_hi = widest_range_within(res["x"][op], res["F_a"][op], band)
     summary = {
@@ -226,21 +249,79 @@ def thrust(act: Actuator, v_max_mm_s: float = 0.8, voltage: float = 6000.0,
         "on_thrust_min_N": on_min,
         "on_thrust_max_N": on_max,
         "on_thrust_band_N": on_max - on_min,
-        "on_thrust_band_percent": 100 * (on_max - on_min) / abs(on_mean),
+        "F_ref_N": f_ref,
+        "on_thrust_mean_percent_of_F_ref": 100 * on_mean / f_ref,
+        "on_thrust_band_percent_of_F_ref": 100 * (on_max - on_min) / f_ref,
         "off_thrust_mean_N": off_mean,
         "off_thrust_band_N": off_max - off_min,
         "band_N": band,
         "range_within_band_mm": [1e3 * w_lo, 1e3 * w_hi],
+        "warnings": len(res.meta.get("warnings", [])),
     }
-    return ScenarioOutput("thrust", {"thrust": res}, summary)
+    return ScenarioOutput("thrust", {"thrust": res, "film-alone": film}, summary)
+
+
+def cyclic_profiles(speed: float = 1 * MM, x_virgin: float = 5 * MM, x_low: float = 14 * MM, x_high: float = 36 * MM,
+                    levels: tuple[tuple[float, int], ...] = ((0.0, 8), (3000.0, 3), (6000.0, 3))
+                    ) -> tuple[MotionProfile, VoltageProfile, list[tuple[float, float, float]]]:
+    """The seed's cyclic test (Fig. 13): from the virgin length x' = 5 mm up
+    to 36 mm, then cycles 36 -> 14 -> 36 mm at 1 mm/s; eight at 0 V, three at
+    3 kV, three at 6 kV (each voltage from the start of its first cycle).
+    Returns the profiles and, per cycle, (start, end, voltage)."""
+    motion = MotionProfile(x_virgin).ramp(x_high, speed)
+    volts = VoltageProfile(0.0)
+    cycles = []
+    for V, n in levels:
+        if V != volts.value(motion.end_time):
+            volts.set(motion.end_time, V)
+        for _ in range(n):
+            t0 = motion.end_time
+            motion.ramp(x_low, speed).ramp(x_high, speed)
+            cycles.append((t0, motion.end_time, V))
+    return motion, volts, cycles
+
+
+def cyclic(act: Actuator, speed_mm_s: float = 1.0, dt: float = 0.05, progress: bool = False) -> ScenarioOutput:
+    """Film specimen alone: the cyclic test of Fig. 13 at 0, 3 and 6 kV.  For
+    each voltage, the last cycle's hysteresis: the area of its force-length
+    loop (the energy the film dissipates per cycle) and the mean gap between
+    the loading and the unloading force over 19-33 mm."""
+    motion, volts, cycles = cyclic_profiles(speed_mm_s * MM)
+    with act.overridden(FILM_ALONE):
+        res = act.run(motion, volts, dt=dt, progress=progress)
+    res.meta["cycles"] = cycles
+    per_voltage: dict[str, Any] = {}
+    for V in sorted({c[2] for c in cycles}):
+        t0, t1, _ = [c for c in cycles if c[2] == V][-1]
+        sel = (res["time"] >= t0 - 1e-9) & (res["time"] <= t1 + 1e-9)
+        x, F = res["x"][sel], res["F_f"][sel]
+        # unloading (x falls to 14 mm), then loading: the path integral of F dx
+        # is the loop's area, the work the film dissipates in the cycle
+        area = float(np.trapezoid(F, x))
+        k_low = int(np.argmin(x))
+        unloading_minus_loading = delta_force(x[k_low:], F[k_low:], x[:k_low + 1], F[:k_low + 1])
+        gap = float(np.mean(-unloading_minus_loading(np.linspace(19 * MM, 33 * MM, 57))))
+        per_voltage[f"{V:g}"] = {"loop_area_mJ": 1e3 * area, "loading_minus_unloading_mean_N": gap,
+                                 "min_F_f_N": float(np.min(F))}
+    areas = [v["loop_area_mJ"] for v in per_voltage.values()]
+    summary = {
+        "speed_mm_s": speed_mm_s,
+        "cycles": len(cycles),
+        "min_F_f_N": float(np.min(res["F_f"][res["time"] > 0])),
+        "last_cycle": per_voltage,
+        "loop_area_spread_percent": 100 * (max(areas) - min(areas)) / float(np.mean(areas)),
+        "warnings": len(res.meta.get("warnings", [])),
+    }
+    return ScenarioOutput("cyclic", {"cyclic": res}, summary)
 
 
 def step_response(act: Actuator, voltage: float = 4000.0, x_hold_mm: float = 25.0,
-                  x_step_mm: tuple[float, float] = (20.0, 30.0)) -> ScenarioOutput:
+                  x_step_mm: tuple[float, float] = (20.0, 30.0), progress: bool = False) -> ScenarioOutput:
     """Fast changes of voltage and of position (the seed's abstract): a voltage
     step on and off at fixed x, and a position jump with the voltage on.  The
     time constants of the transients are measured from the runs and printed
     beside the model's own (R_E C_DE and 1/nu_i)."""
+    del progress  # short runs
     runs: dict[str, Result] = {}
     # voltage step: 0 -> V at t = 1 ms, V -> 0 at t = 6 ms, fine grid
     motion = MotionProfile(x_hold_mm * MM).hold(0.011)
@@ -300,9 +381,39 @@ def fit_two_exponentials(t: np.ndarray, y: np.ndarray, guess: tuple[float, float
     return tuple(sorted((float(math.exp(popt[2])), float(math.exp(popt[4])))))  # type: ignore[return-value]
 
 
-SCENARIOS: dict[str, Callable[..., ScenarioOutput]] = {
-    "ramp-hold": ramp_hold,
-    "work-cycle": work_cycle,
-    "thrust": thrust,
-    "step-response": step_response,
-}
+@dataclass(frozen=True)
+class Scenario:
+    """A named experiment: its run, which returns the runs and the summary,
+    and its figures (a function name in deasim.figures, imported when the
+    figures are drawn, so that running needs no plotting library loaded)."""
+
+    name: str
+    title: str
+    run: Callable[..., ScenarioOutput]
+    figure_function: str
+
+    def __call__(self, act: Actuator, **kwargs: Any) -> ScenarioOutput:
+        return self.run(act, **kwargs)
+
+    def defaults(self) -> dict[str, Any]:
+        import inspect
+
+        return {k: p.default for k, p in inspect.signature(self.run).parameters.items()
+                if p.default is not inspect.Parameter.empty}
+
+    def figures(self, out: ScenarioOutput, folder: Path) -> list[Path]:
+        from deasim import figures
+
+        folder.mkdir(parents=True, exist_ok=True)
+        return getattr(figures, self.figure_function)(out, folder)
+
+
+SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
+    Scenario("ramp-hold", "ramp-hold tests at five rates, 0 and 4 kV (seed Figs. 14-15)", ramp_hold, "ramp_hold_figures"),
+    Scenario("work-cycle", "work cycles at five peak speeds, 6 kV opening (seed Figs. 16-17)", work_cycle,
+             "work_cycle_figures"),
+    Scenario("thrust", "film force and available thrust with the frame (seed Fig. 18)", thrust, "thrust_figures"),
+    Scenario("cyclic", "cyclic test 14 <-> 36 mm at 0, 3 and 6 kV (seed Fig. 13)", cyclic, "cyclic_figures"),
+    Scenario("step-response", "voltage step and position jump: time constants", step_response,
+             "step_response_figures"),
+)}

@@ -104,10 +104,11 @@ class Spec:
             key = name.split(".", 1)[1]
             if key in self.scenario_args:
                 return float(self.scenario_args[key])
-            import inspect
-
-            default = inspect.signature(SCENARIOS[self.scenario]).parameters[key].default
-            return float(default)
+            defaults = SCENARIOS[self.scenario].defaults()
+            if key not in defaults:
+                raise ValueError(f"SPEC varies scenario.{key}, which is no argument of the {self.scenario} scenario; "
+                                 f"its arguments are {', '.join(defaults)}")
+            return float(defaults[key])
         if name in self.params:
             return float(self.params[name])
         if act is not None:

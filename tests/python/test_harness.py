@@ -123,6 +123,10 @@ def test_scenario_runs_writes_its_files_and_summary_matches_its_csv(name, tmp_pa
     elif name == "work-cycle":
         assert len(runs) == 5
         assert set(summary["runs"]) == {"0.4", "0.8", "2", "5", "10"}
+    elif name == "cyclic":
+        r = runs["cyclic"]
+        assert summary["min_F_f_N"] == pytest.approx(np.min(r["F_f"][r["time"] > 0]), rel=1e-12)
+        assert summary["cycles"] == 14 and set(summary["last_cycle"]) == {"0", "3000", "6000"}
     else:
         s = summary
         assert s["charge_time_constant_measured_s"] == pytest.approx(s["charge_time_constant_model_s"], rel=1e-3)
