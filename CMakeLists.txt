@@ -1,13 +1,15 @@
 cmake_minimum_required(VERSION 3.18)
-project(ConstantForceDEA VERSION 0.1.0 LANGUAGES C)
+project(ConstantForceDEA VERSION 0.2.0 LANGUAGES C)
 
-# The standard FMI 2.0 headers come from an installed pip package
+# The standard FMI 2.0 and 3.0 headers come from an installed pip package
 # (fmu-manipulation-toolbox ships them unmodified); build.sh passes the folder.
-set(FMI2_HEADERS_DIR "" CACHE PATH "Folder with fmi2Functions.h, fmi2FunctionTypes.h, fmi2TypesPlatform.h")
-if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h")
-  message(FATAL_ERROR "FMI2_HEADERS_DIR='${FMI2_HEADERS_DIR}' has no fmi2Functions.h; "
-                      "run ./build.sh, which takes it from the venv's fmu-manipulation-toolbox")
-endif()
+set(FMI_HEADERS_DIR "" CACHE PATH "Folder with fmi2Functions.h and fmi3Functions.h and their includes")
+foreach(h fmi2Functions.h fmi3Functions.h)
+  if(NOT EXISTS "${FMI_HEADERS_DIR}/${h}")
+    message(FATAL_ERROR "FMI_HEADERS_DIR='${FMI_HEADERS_DIR}' has no ${h}; "
+                        "run ./build.sh, which takes them from the venv's fmu-manipulation-toolbox")
+  endif()
+endforeach()
 option(DEA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_C_STANDARD 11)
@@ -24,89 +26,114 @@ if(DEA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# SUNDIALS from Debian's libsundials-dev, linked statically into the FMU.
+# SUNDIALS (Debian's libsundials-dev), 6 or 7, linked statically into the FMUs.
 find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
-foreach(lib cvode sunlinsoldense sunmatrixdense nvecserial)
+file(STRINGS "${SUNDIALS_INCLUDE_DIR}/sundials/sundials_config.h" sundials_major
+     REGEX "^#define SUNDIALS_VERSION_MAJOR [0-9]+")
+string(REGEX REPLACE ".* ([0-9]+)$" "\\1" SUNDIALS_MAJOR "${sundials_major}")
+if(NOT SUNDIALS_MAJOR MATCHES "^(6|7)$")
+  message(FATAL_ERROR "SUNDIALS ${SUNDIALS_MAJOR} found in ${SUNDIALS_INCLUDE_DIR}: the CVODE driver needs 6 or 7")
+endif()
+message(STATUS "SUNDIALS ${SUNDIALS_MAJOR} in ${SUNDIALS_INCLUDE_DIR}")
+set(sundials_libs cvode sunlinsoldense sunmatrixdense nvecserial)
+if(SUNDIALS_MAJOR GREATER_EQUAL 7)
+  list(APPEND sundials_libs core)
+endif()
+foreach(lib ${sundials_libs})
   find_library(SUNDIALS_${lib} NAMES libsundials_${lib}.a REQUIRED)
   list(APPEND SUNDIALS_STATIC ${SUNDIALS_${lib}})
 endforeach()
 
-# The GUID follows from the interface: the variable table and the state layout.
-set(GUID_SOURCES fmu_src/model_variables.h fmu_src/dea_model.h fmu_src/fmi2_cosim.c)
-set(guid_text "")
-foreach(f ${GUID_SOURCES})
-  file(READ ${f} content)
-  string(APPEND guid_text "${content}")
-endforeach()
-string(MD5 h "${guid_text}")
-string(SUBSTRING ${h} 0 8 g1)
-string(SUBSTRING ${h} 8 4 g2)
-string(SUBSTRING ${h} 12 4 g3)
-string(SUBSTRING ${h} 16 4 g4)
-string(SUBSTRING ${h} 20 12 g5)
-set(DEA_GUID "{${g1}-${g2}-${g3}-${g4}-${g5}}")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GUID_SOURCES})
+# The physics: one unit per subsystem of the seed and their assembly, pure
+# functions over plain structs, shared by every FMU.
+add_library(dea_physics STATIC
+  fmu_src/film_electrical.c fmu_src/film_qlv.c fmu_src/frame.c fmu_src/dea_model.c
+  fmu_src/text.c fmu_src/var_table.c)
+target_include_directories(dea_physics PUBLIC fmu_src)
+target_link_libraries(dea_physics PUBLIC m)
 
-# One unit per subsystem of the seed, the assembly and the CVODE driver.
-add_library(dea_core STATIC
-  fmu_src/film_electrical.c fmu_src/film_qlv.c fmu_src/frame.c
-  fmu_src/dea_model.c fmu_src/cvode_driver.c)
-target_include_directories(dea_core PUBLIC fmu_src ${SUNDIALS_INCLUDE_DIR})
-target_link_libraries(dea_core PUBLIC ${SUNDIALS_STATIC} m)
+add_library(dea_solver STATIC fmu_src/cvode_driver.c)
+target_include_directories(dea_solver PUBLIC fmu_src ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(dea_solver PUBLIC dea_physics ${SUNDIALS_STATIC} m)
 
-# The FMU binary: only the fmi2* functions are exported.
-add_library(ConstantForceDEA SHARED fmu_src/fmi2_cosim.c)
-set_target_properties(ConstantForceDEA PROPERTIES PREFIX "")
-target_include_directories(ConstantForceDEA PRIVATE ${FMI2_HEADERS_DIR})
-target_compile_definitions(ConstantForceDEA PRIVATE DEA_GUID="${DEA_GUID}")
-target_link_libraries(ConstantForceDEA PRIVATE dea_core)
-target_link_options(ConstantForceDEA PRIVATE
-  -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu_src/exports.map -Wl,--no-undefined)
-set_property(TARGET ConstantForceDEA APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/fmu_src/exports.map)
+# One FMU from a binding: the core, its FMI 2 and FMI 3 shims, the generated
+# token and both model descriptions, zipped as build/NAME.fmu (FMI 2.0) and
+# build/NAME-fmi3.fmu (FMI 3.0).
+function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
+  set(gen_dir ${CMAKE_BINARY_DIR}/generated/${NAME})
+  add_executable(gen_${NAME} fmu_src/gen_model_description.c)
+  target_compile_definitions(gen_${NAME} PRIVATE MODEL_BINDING="${BINDING_HEADER}" MODEL_VERSION="${PROJECT_VERSION}")
+  target_include_directories(gen_${NAME} PRIVATE fmu_src)
+  add_custom_command(
+    OUTPUT ${gen_dir}/token.c ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}/fmi2 ${gen_dir}/fmi3
+    COMMAND gen_${NAME} token ${gen_dir}/token.c
+    COMMAND gen_${NAME} fmi2 ${gen_dir}/fmi2/modelDescription.xml
+    COMMAND gen_${NAME} fmi3 ${gen_dir}/fmi3/modelDescription.xml
+    DEPENDS gen_${NAME}
+    COMMENT "Generating the interface of ${NAME}")
 
-add_executable(gen_model_description fmu_src/gen_model_description.c)
-target_compile_definitions(gen_model_description PRIVATE DEA_GUID="${DEA_GUID}"
-                           DEA_VERSION="${PROJECT_VERSION}")
-target_include_directories(gen_model_description PRIVATE fmu_src ${SUNDIALS_INCLUDE_DIR})
+  add_library(${NAME}_core STATIC fmu_src/instance.c ${BINDING_SOURCE} ${gen_dir}/token.c)
+  target_compile_definitions(${NAME}_core PUBLIC MODEL_BINDING="${BINDING_HEADER}")
+  target_link_libraries(${NAME}_core PUBLIC dea_solver)
 
-# FMU layout and archive.
-set(FMU_DIR ${CMAKE_BINARY_DIR}/fmu)
-set(FMU_FILE ${CMAKE_BINARY_DIR}/ConstantForceDEA.fmu)
-add_custom_command(
-  OUTPUT ${FMU_FILE}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${FMU_DIR}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${FMU_DIR}/binaries/linux64
-  COMMAND $<TARGET_FILE:gen_model_description> ${FMU_DIR}/modelDescription.xml
-  COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:ConstantForceDEA> ${FMU_DIR}/binaries/linux64/ConstantForceDEA.so
-  COMMAND ${CMAKE_COMMAND} -E rm -f ${FMU_FILE}
-  COMMAND ${CMAKE_COMMAND} -E chdir ${FMU_DIR} ${CMAKE_COMMAND} -E tar cf ${FMU_FILE} --format=zip modelDescription.xml binaries
-  DEPENDS ConstantForceDEA gen_model_description
-  COMMENT "Packing ConstantForceDEA.fmu")
-add_custom_target(fmu ALL DEPENDS ${FMU_FILE})
+  foreach(v 2 3)
+    set(lib ${NAME}_fmi${v})
+    add_library(${lib} SHARED fmu_src/fmi${v}_functions.c)
+    set_target_properties(${lib} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v})
+    target_include_directories(${lib} PRIVATE ${FMI_HEADERS_DIR})
+    target_link_libraries(${lib} PRIVATE ${NAME}_core)
+    target_link_options(${lib} PRIVATE
+      -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map -Wl,--no-undefined)
+    set_property(TARGET ${lib} APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map)
+  endforeach()
+
+  set(fmu2 ${CMAKE_BINARY_DIR}/${NAME}.fmu)
+  set(fmu3 ${CMAKE_BINARY_DIR}/${NAME}-fmi3.fmu)
+  set(dir2 ${CMAKE_BINARY_DIR}/fmu/${NAME})
+  set(dir3 ${CMAKE_BINARY_DIR}/fmu/${NAME}-fmi3)
+  add_custom_command(
+    OUTPUT ${fmu2} ${fmu3}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${dir2} ${dir3}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${dir2}/binaries/linux64 ${dir3}/binaries/x86_64-linux
+    COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/fmi2/modelDescription.xml ${dir2}/modelDescription.xml
+    COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/fmi3/modelDescription.xml ${dir3}/modelDescription.xml
+    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi2> ${dir2}/binaries/linux64/${NAME}.so
+    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${dir3}/binaries/x86_64-linux/${NAME}.so
+    COMMAND ${CMAKE_COMMAND} -E rm -f ${fmu2} ${fmu3}
+    COMMAND ${CMAKE_COMMAND} -E chdir ${dir2} ${CMAKE_COMMAND} -E tar cf ${fmu2} --format=zip modelDescription.xml binaries
+    COMMAND ${CMAKE_COMMAND} -E chdir ${dir3} ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries
+    DEPENDS ${NAME}_fmi2 ${NAME}_fmi3 ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
+    COMMENT "Packing ${NAME}.fmu and ${NAME}-fmi3.fmu")
+  add_custom_target(${NAME}_fmus ALL DEPENDS ${fmu2} ${fmu3})
+endfunction()
+
+add_fmu(ConstantForceDEA dea_binding.h fmu_src/dea_binding.c)
 
 # C unit tests of each subsystem, run by ctest.
 enable_testing()
 foreach(t film_electrical film_qlv frame dea_model)
   add_executable(test_${t} tests/c/test_${t}.c)
-  target_link_libraries(test_${t} PRIVATE dea_core)
+  target_link_libraries(test_${t} PRIVATE dea_physics)
   target_include_directories(test_${t} PRIVATE tests/c)
   add_test(NAME c_${t} COMMAND test_${t})
 endforeach()
 
 # Benchmark: fmi2DoStep timed from C through dlopen (not a test).
-add_executable(bench_dostep bench/bench_dostep.c)
-target_include_directories(bench_dostep PRIVATE ${FMI2_HEADERS_DIR})
+add_executable(bench_dostep bench/bench_dostep.c ${CMAKE_BINARY_DIR}/generated/ConstantForceDEA/token.c)
+target_include_directories(bench_dostep PRIVATE ${FMI_HEADERS_DIR} fmu_src)
 target_link_libraries(bench_dostep PRIVATE ${CMAKE_DL_LIBS})
 add_custom_target(bench
-  COMMAND bench_dostep ${FMU_DIR}/binaries/linux64/ConstantForceDEA.so "${DEA_GUID}" 7
-  DEPENDS bench_dostep fmu
+  COMMAND bench_dostep $<TARGET_FILE:ConstantForceDEA_fmi2> - 7
+  DEPENDS bench_dostep ConstantForceDEA_fmus
   COMMENT "fmi2DoStep benchmark")
 
 # FMI stress driver (10,000 life cycles, bad calls, threads), run by ctest
 # against this build's FMU binary; under DEA_SANITIZE the sanitizers and the
 # leak checker watch it.
 find_package(Threads REQUIRED)
-add_executable(fmi_stress tests/c/fmi_stress.c)
-target_include_directories(fmi_stress PRIVATE ${FMI2_HEADERS_DIR})
+add_executable(fmi_stress tests/c/fmi_stress.c ${CMAKE_BINARY_DIR}/generated/ConstantForceDEA/token.c)
+target_include_directories(fmi_stress PRIVATE ${FMI_HEADERS_DIR} fmu_src)
 target_link_libraries(fmi_stress PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
-add_test(NAME fmi_stress COMMAND fmi_stress $<TARGET_FILE:ConstantForceDEA> "${DEA_GUID}")
+add_test(NAME fmi_stress COMMAND fmi_stress $<TARGET_FILE:ConstantForceDEA_fmi2> -)

@@ -49,8 +49,8 @@ PY=$VENV/bin/python
 FMI_HEADERS=$("$PY" -c 'import fmu_manipulation_toolbox, pathlib; print(pathlib.Path(fmu_manipulation_toolbox.__file__).parent / "resources" / "fmi")')
 configure_and_build() { # build-dir extra-cmake-args...
     local dir=$1; shift
-    if [ ! -f "$dir/CMakeCache.txt" ]; then
-        cmake -S . -B "$dir" -DFMI2_HEADERS_DIR="$FMI_HEADERS" "$@" >"$LOGS/$(basename "$dir")-configure.log" 2>&1 \
+    if ! grep -qs "^FMI_HEADERS_DIR:PATH=$FMI_HEADERS\$" "$dir/CMakeCache.txt"; then
+        cmake -S . -B "$dir" -DFMI_HEADERS_DIR="$FMI_HEADERS" "$@" >"$LOGS/$(basename "$dir")-configure.log" 2>&1 \
             || fail_with_log "cmake configure ($dir)" "$LOGS/$(basename "$dir")-configure.log"
     fi
     cmake --build "$dir" -j "$(nproc)" >"$LOGS/$(basename "$dir")-build.log" 2>&1 \

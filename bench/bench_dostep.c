@@ -1,7 +1,7 @@
 /* Cost of fmi2DoStep on the default work cycle, timed from C with no Python
  * between steps: the FMU is loaded with dlopen like any FMI master does.
  *
- * Usage: bench_dostep FMU_BINARY.so GUID [repeats [tolerance [max_order]]]
+ * Usage: bench_dostep FMU_BINARY.so GUID [repeats [tolerance [max_order]]], GUID - for the built one
  * Prints, for communication steps of 1 ms and 10 ms, the median ns per
  * doStep (inputs set before each), and CVODE's steps, RHS and Jacobian
  * evaluations and restarts per doStep. */
@@ -13,6 +13,10 @@
 #include <time.h>
 
 #include "fmi2Functions.h"
+
+/* the token of the FMU this program was built with (generated), used when
+ * the GUID argument is "-" */
+extern const char INST_TOKEN[];
 
 #define LOAD(name)                                                     \
     name##TYPE *name = (name##TYPE *)dlsym(lib, #name);                \
@@ -158,7 +162,8 @@ int main(int argc, char **argv)
     LOAD(fmi2GetReal) LOAD(fmi2GetInteger) LOAD(fmi2SetInteger) LOAD(fmi2DoStep) LOAD(fmi2Reset)
 
     fmi2CallbackFunctions cb = {quiet_logger, calloc, free, NULL, NULL};
-    fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2False);
+    const char *guid = strcmp(argv[2], "-") == 0 ? INST_TOKEN : argv[2];
+    fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, guid, "", &cb, fmi2False, fmi2False);
     if (!c) {
         fprintf(stderr, "fmi2Instantiate failed (GUID?)\n");
         return 1;

@@ -1,44 +1,98 @@
-#include "cvode_driver.h"
+/* The CVODE driver (solver.h): BDF with Newton iterations, a dense direct
+ * linear solver and the problem's analytic Jacobian.  CVODE carries the
+ * solved states; the quadratures, which do not feed back, are integrated
+ * alongside by the driver: after every internal CVODE step, Gauss-Legendre
+ * quadrature of their rates over that step on CVODE's own interpolating
+ * polynomial (CVodeGetDky).  That keeps them as accurate as the states
+ * while the implicit solve stays as small as the solved block. */
+#include "solver.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_version.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "text.h"
+
+#if SUNDIALS_VERSION_MAJOR < 6 || SUNDIALS_VERSION_MAJOR > 7
+#error "the CVODE driver is written for SUNDIALS 6 and 7"
+#endif
+
+struct Solver {
+    SolverProblem problem;
+    SUNContext ctx;
+    void *cvode;
+    N_Vector y, abstol; /* the solved states */
+    N_Vector ydky;      /* scratch for the interpolated states */
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    double t_solver; /* where the state handed out last lies */
+    long max_steps;  /* internal steps allowed within one advance */
+    int initialised; /* CVodeInit has been called */
+    int roots_on;    /* the root functions are watched */
+    long restarts;
+    SolverStats base;  /* counters accumulated before the last CVodeReInit */
+    int stats_cleared; /* counting starts again at the next restart */
+    char message[512]; /* the last message CVODE reported */
+};
 
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
-    const CvodeDriver *d = user_data;
+    const Solver *s = user_data;
     double *yd = N_VGetArrayPointer(ydot);
-    dea_rhs_states(d->model, &d->traj, t, N_VGetArrayPointer(y), yd);
-    for (int i = 0; i < DEA_NODE; ++i)
+    if (s->problem.rhs((double)t, N_VGetArrayPointer(y), yd, s->problem.user) != 0) return 1;
+    for (int i = 0; i < s->problem.n_solved; ++i)
         if (!isfinite(yd[i])) return 1; /* recoverable: retry smaller */
     return 0;
 }
 
-static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data,
-                    N_Vector t1, N_Vector t2, N_Vector t3)
+static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data, N_Vector t1,
+                    N_Vector t2, N_Vector t3)
 {
     (void)fy, (void)t1, (void)t2, (void)t3;
-    const CvodeDriver *d = user_data;
-    /* the solved states' block of the model's Jacobian */
-    double jac[DEA_NSTATES][DEA_NSTATES], yy[DEA_NSTATES] = {0};
-    const double *yv = N_VGetArrayPointer(y);
-    for (int i = 0; i < DEA_NODE; ++i) yy[i] = yv[i];
-    dea_jacobian(d->model, &d->traj, t, yy, jac);
-    for (int i = 0; i < DEA_NODE; ++i)
-        for (int j = 0; j < DEA_NODE; ++j) SM_ELEMENT_D(J, i, j) = jac[i][j];
+    const Solver *s = user_data;
+    const int n = s->problem.n_solved;
+    double jac[SOLVER_MAX_STATES * SOLVER_MAX_STATES];
+    s->problem.jacobian((double)t, N_VGetArrayPointer(y), jac, s->problem.user);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) SM_ELEMENT_D(J, i, j) = jac[i * n + j];
     return 0;
 }
 
-/* CVODE's messages go to the driver, never to stderr: the FMI layer decides
- * what reaches the user. */
-static void error_handler(int code, const char *module, const char *function, char *text,
-                          void *user_data)
+static int root_functions(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data)
 {
-    CvodeDriver *d = user_data;
-    snprintf(d->message, sizeof d->message, "%s %s (code %d): %s", module, function, code, text);
+    const Solver *s = user_data;
+    double gv[SOLVER_MAX_ROOTS];
+    s->problem.roots((double)t, N_VGetArrayPointer(y), gv, s->problem.user);
+    for (int i = 0; i < s->problem.n_roots; ++i) g[i] = gv[i];
+    return 0;
 }
+
+/* CVODE's messages go to the driver, never to stderr: the instance decides
+ * what reaches the user. */
+#if SUNDIALS_VERSION_MAJOR >= 7
+static void error_handler(int line, const char *function, const char *file, const char *text, SUNErrCode code,
+                          void *user_data, SUNContext ctx)
+{
+    (void)line, (void)file, (void)ctx;
+    Solver *s = user_data;
+    snprintf(s->message, sizeof s->message, "CVODE %s (code %d): %s", function, (int)code, text);
+}
+#else
+static void error_handler(int code, const char *module, const char *function, char *text, void *user_data)
+{
+    Solver *s = user_data;
+    snprintf(s->message, sizeof s->message, "%s %s (code %d): %s", module, function, code, text);
+}
+#endif
 
 static int fail(char *msg, size_t msg_len, const char *what, int flag)
 {
@@ -46,83 +100,128 @@ static int fail(char *msg, size_t msg_len, const char *what, int flag)
     return -1;
 }
 
-int cvd_create(CvodeDriver *d, const DeaModel *model, char *msg, size_t msg_len)
+Solver *solver_create(const SolverProblem *problem, char *msg, size_t msg_len)
 {
-    memset(d, 0, sizeof *d);
-    d->model = model;
-    if (SUNContext_Create(NULL, &d->ctx) != 0) return fail(msg, msg_len, "SUNContext_Create", -1);
-    d->y = N_VNew_Serial(DEA_NODE, d->ctx);
-    d->abstol = N_VNew_Serial(DEA_NODE, d->ctx);
-    d->ydky = N_VNew_Serial(DEA_NODE, d->ctx);
-    /* fused vector operations (CVODE clones y): with seven states the cost
-     * is in the calls, not the arithmetic */
-    if (d->y && N_VEnableFusedOps_Serial(d->y, SUNTRUE) != 0)
-        return fail(msg, msg_len, "N_VEnableFusedOps_Serial", -1);
-    d->A = SUNDenseMatrix(DEA_NODE, DEA_NODE, d->ctx);
-    d->cvode = CVodeCreate(CV_BDF, d->ctx);
-    if (!d->y || !d->abstol || !d->ydky || !d->A || !d->cvode) return fail(msg, msg_len, "allocation", -1);
-    d->LS = SUNLinSol_Dense(d->y, d->A, d->ctx);
-    if (!d->LS) return fail(msg, msg_len, "SUNLinSol_Dense", -1);
-    int flag = CVodeSetErrHandlerFn(d->cvode, error_handler, d);
-    if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetErrHandlerFn", flag);
-    return 0;
+    if (problem->n_solved < 1 || problem->n_solved + problem->n_quad > SOLVER_MAX_STATES ||
+        problem->n_roots > SOLVER_MAX_ROOTS) {
+        fail(msg, msg_len, "solver_create (problem size)", -1);
+        return NULL;
+    }
+    Solver *s = calloc(1, sizeof *s);
+    if (!s) {
+        fail(msg, msg_len, "allocation", -1);
+        return NULL;
+    }
+    s->problem = *problem;
+#if SUNDIALS_VERSION_MAJOR >= 7
+    const int ctx_flag = SUNContext_Create(SUN_COMM_NULL, &s->ctx);
+#else
+    const int ctx_flag = SUNContext_Create(NULL, &s->ctx);
+#endif
+    if (ctx_flag != 0) {
+        fail(msg, msg_len, "SUNContext_Create", ctx_flag);
+        solver_free(s);
+        return NULL;
+    }
+    const int n = problem->n_solved;
+    s->y = N_VNew_Serial(n, s->ctx);
+    s->abstol = N_VNew_Serial(n, s->ctx);
+    s->ydky = N_VNew_Serial(n, s->ctx);
+    /* fused vector operations (CVODE clones y): for a few states the cost is
+     * in the calls, not the arithmetic */
+    int flag = s->y ? N_VEnableFusedOps_Serial(s->y, SUNTRUE) : -1;
+    s->A = SUNDenseMatrix(n, n, s->ctx);
+    s->cvode = CVodeCreate(CV_BDF, s->ctx);
+    if (flag != 0 || !s->y || !s->abstol || !s->ydky || !s->A || !s->cvode) {
+        fail(msg, msg_len, "allocation", flag);
+        solver_free(s);
+        return NULL;
+    }
+    s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+    if (!s->LS) {
+        fail(msg, msg_len, "SUNLinSol_Dense", -1);
+        solver_free(s);
+        return NULL;
+    }
+#if SUNDIALS_VERSION_MAJOR >= 7
+    SUNContext_ClearErrHandlers(s->ctx);
+    flag = SUNContext_PushErrHandler(s->ctx, error_handler, s);
+#else
+    flag = CVodeSetErrHandlerFn(s->cvode, error_handler, s);
+#endif
+    if (flag != 0) {
+        fail(msg, msg_len, "the error handler", flag);
+        solver_free(s);
+        return NULL;
+    }
+    return s;
 }
 
-void cvd_free(CvodeDriver *d)
+void solver_free(Solver *s)
 {
-    if (d->cvode) CVodeFree(&d->cvode);
-    if (d->LS) SUNLinSolFree(d->LS);
-    if (d->A) SUNMatDestroy(d->A);
-    if (d->abstol) N_VDestroy(d->abstol);
-    if (d->y) N_VDestroy(d->y);
-    if (d->ydky) N_VDestroy(d->ydky);
-    if (d->ctx) SUNContext_Free(&d->ctx);
-    memset(d, 0, sizeof *d);
+    if (!s) return;
+    if (s->cvode) CVodeFree(&s->cvode);
+    if (s->LS) SUNLinSolFree(s->LS);
+    if (s->A) SUNMatDestroy(s->A);
+    if (s->abstol) N_VDestroy(s->abstol);
+    if (s->y) N_VDestroy(s->y);
+    if (s->ydky) N_VDestroy(s->ydky);
+    if (s->ctx) SUNContext_Free(&s->ctx);
+    free(s);
 }
 
-int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
-                const double scale[DEA_NSTATES], double rtol, const SolverLimits *lim, char *msg,
-                size_t msg_len)
+void solver_set_user(Solver *s, void *user) { s->problem.user = user; }
+
+int solver_restart(Solver *s, double t, const double *y, const double *scale, double rtol,
+                   const SolverLimits *lim, int use_roots, char *msg, size_t msg_len)
 {
-    double *yv = N_VGetArrayPointer(d->y), *av = N_VGetArrayPointer(d->abstol);
-    for (int i = 0; i < DEA_NODE; ++i) {
+    const int n = s->problem.n_solved;
+    double *yv = N_VGetArrayPointer(s->y), *av = N_VGetArrayPointer(s->abstol);
+    for (int i = 0; i < n; ++i) {
         yv[i] = y[i];
         av[i] = rtol * scale[i];
     }
-    d->t_solver = t;
-    d->max_steps = lim->max_steps; /* enforced by cvd_advance: CVODE takes one step per call there */
+    s->t_solver = t;
+    s->max_steps = lim->max_steps; /* enforced by solver_advance: CVODE takes one step per call there */
     int flag;
-    if (!d->initialised) {
-        if ((flag = CVodeInit(d->cvode, rhs, t, d->y)) != CV_SUCCESS)
-            return fail(msg, msg_len, "CVodeInit", flag);
-        if ((flag = CVodeSetUserData(d->cvode, d)) != CV_SUCCESS)
+    if (!s->initialised) {
+        if ((flag = CVodeInit(s->cvode, rhs, t, s->y)) != CV_SUCCESS) return fail(msg, msg_len, "CVodeInit", flag);
+        if ((flag = CVodeSetUserData(s->cvode, s)) != CV_SUCCESS)
             return fail(msg, msg_len, "CVodeSetUserData", flag);
-        if ((flag = CVodeSetLinearSolver(d->cvode, d->LS, d->A)) != CV_SUCCESS)
+        if ((flag = CVodeSetLinearSolver(s->cvode, s->LS, s->A)) != CV_SUCCESS)
             return fail(msg, msg_len, "CVodeSetLinearSolver", flag);
-        if ((flag = CVodeSetJacFn(d->cvode, jacobian)) != CV_SUCCESS)
+        if ((flag = CVodeSetJacFn(s->cvode, jacobian)) != CV_SUCCESS)
             return fail(msg, msg_len, "CVodeSetJacFn", flag);
-        d->initialised = 1;
+        s->initialised = 1;
     } else {
         /* CVodeReInit zeroes CVODE's counters: keep the totals */
-        const SolverStats s = cvd_stats(d);
-        d->base = (SolverStats){s.steps, s.rhs_evals, s.jac_evals, 0};
-        if (d->stats_cleared) d->base = (SolverStats){0, 0, 0, 0};
-        if ((flag = CVodeReInit(d->cvode, t, d->y)) != CV_SUCCESS)
-            return fail(msg, msg_len, "CVodeReInit", flag);
+        const SolverStats st = solver_stats(s);
+        s->base = (SolverStats){st.steps, st.rhs_evals, st.jac_evals, 0};
+        if (s->stats_cleared) s->base = (SolverStats){0, 0, 0, 0};
+        if ((flag = CVodeReInit(s->cvode, t, s->y)) != CV_SUCCESS) return fail(msg, msg_len, "CVodeReInit", flag);
     }
-    d->stats_cleared = 0;
-    d->restarts++;
-    if ((flag = CVodeSVtolerances(d->cvode, rtol, d->abstol)) != CV_SUCCESS)
+    s->stats_cleared = 0;
+    s->restarts++;
+    const int want_roots = use_roots && s->problem.n_roots > 0;
+    if (want_roots || s->roots_on) {
+        if ((flag = CVodeRootInit(s->cvode, want_roots ? s->problem.n_roots : 0, want_roots ? root_functions : NULL)) !=
+            CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeRootInit", flag);
+        if (want_roots && (flag = CVodeSetNoInactiveRootWarn(s->cvode)) != CV_SUCCESS)
+            return fail(msg, msg_len, "CVodeSetNoInactiveRootWarn", flag);
+        s->roots_on = want_roots;
+    }
+    if ((flag = CVodeSVtolerances(s->cvode, rtol, s->abstol)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSVtolerances", flag);
-    if ((flag = CVodeSetMaxOrd(d->cvode, lim->max_order)) != CV_SUCCESS)
+    if ((flag = CVodeSetMaxOrd(s->cvode, lim->max_order)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSetMaxOrd", flag);
-    if ((flag = CVodeSetMaxStep(d->cvode, lim->h_max)) != CV_SUCCESS)
+    if ((flag = CVodeSetMaxStep(s->cvode, lim->h_max)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSetMaxStep", flag);
-    if ((flag = CVodeSetMaxErrTestFails(d->cvode, lim->max_err_test_fails)) != CV_SUCCESS)
+    if ((flag = CVodeSetMaxErrTestFails(s->cvode, lim->max_err_test_fails)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSetMaxErrTestFails", flag);
-    if ((flag = CVodeSetMaxConvFails(d->cvode, lim->max_conv_fails)) != CV_SUCCESS)
+    if ((flag = CVodeSetMaxConvFails(s->cvode, lim->max_conv_fails)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSetMaxConvFails", flag);
-    if ((flag = CVodeSetMaxHnilWarns(d->cvode, -1)) != CV_SUCCESS)
+    if ((flag = CVodeSetMaxHnilWarns(s->cvode, -1)) != CV_SUCCESS)
         return fail(msg, msg_len, "CVodeSetMaxHnilWarns", flag);
     return 0;
 }
@@ -134,78 +233,87 @@ int cvd_restart(CvodeDriver *d, double t, const double y[DEA_NSTATES],
 static const double GL_X[GL_POINTS] = {-0.5773502691896258, 0.5773502691896258};
 static const double GL_W[GL_POINTS] = {1.0, 1.0};
 
-/* Adds the energies gained over CVODE's last internal step [t0, t1]. */
-static int integrate_energies(CvodeDriver *d, double t0, double t1, double e[DEA_NQUAD])
+/* Adds the quadratures gained over [t0, t1], within CVODE's last internal step. */
+static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
 {
     const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
     for (int k = 0; k < GL_POINTS; ++k) {
         const double t = mid + half * GL_X[k];
-        if (CVodeGetDky(d->cvode, t, 0, d->ydky) != CV_SUCCESS) return -1;
-        double r[DEA_NQUAD];
-        dea_energy_rates(d->model, &d->traj, t, N_VGetArrayPointer(d->ydky), r);
-        for (int i = 0; i < DEA_NQUAD; ++i) e[i] += half * GL_W[k] * r[i];
+        if (CVodeGetDky(s->cvode, t, 0, s->ydky) != CV_SUCCESS) return -1;
+        double r[SOLVER_MAX_STATES];
+        s->problem.quad_rates(t, N_VGetArrayPointer(s->ydky), r, s->problem.user);
+        for (int i = 0; i < s->problem.n_quad; ++i) q[i] += half * GL_W[k] * r[i];
     }
     return 0;
 }
 
-int cvd_advance(CvodeDriver *d, const DeaTrajectory *tr, double t_end, double y[DEA_NSTATES],
-                char *msg, size_t msg_len)
+int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *root, char *msg, size_t msg_len)
 {
-    d->traj = *tr;
-    d->message[0] = '\0';
-    int flag = CVodeSetStopTime(d->cvode, t_end);
+    const int n = s->problem.n_solved, nq = s->problem.n_quad;
+    s->message[0] = '\0';
+    *root = -1;
+    int flag = CVodeSetStopTime(s->cvode, t_end);
     if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetStopTime", flag);
-    double e[DEA_NQUAD];
-    for (int i = 0; i < DEA_NQUAD; ++i) e[i] = y[DEA_NODE + i];
-    /* one internal step at a time, to integrate the energies over each; the
-     * stop time makes the last one land on t_end exactly */
-    sunrealtype t_ret = d->t_solver;
-    double t_prev = d->t_solver;
+    double q[SOLVER_MAX_STATES];
+    for (int i = 0; i < nq; ++i) q[i] = y[n + i];
+    /* one internal step at a time, to integrate the quadratures over each;
+     * the stop time makes the last one land on t_end exactly */
+    sunrealtype t_ret = s->t_solver;
+    double t_prev = s->t_solver;
     long steps = 0;
     do {
-        if (++steps > d->max_steps) {
-            snprintf(msg, msg_len, "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped "
-                     "at t = %s s", d->max_steps, DEA_NUM((double)t_ret));
+        if (++steps > s->max_steps) {
+            snprintf(msg, msg_len,
+                     "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped at t = %s s",
+                     s->max_steps, TXT_NUM((double)t_ret));
             return -1;
         }
-        flag = CVode(d->cvode, t_end, d->y, &t_ret, CV_ONE_STEP);
+        flag = CVode(s->cvode, t_end, s->y, &t_ret, CV_ONE_STEP);
         if (flag < 0) break;
-        if (integrate_energies(d, t_prev, (double)t_ret, e) != 0) {
-            snprintf(msg, msg_len, "the solver's interpolation failed at t = %s s", DEA_NUM((double)t_ret));
+        if (integrate_quadratures(s, t_prev, (double)t_ret, q) != 0) {
+            snprintf(msg, msg_len, "the solver's interpolation failed at t = %s s", TXT_NUM((double)t_ret));
             return -1;
         }
         t_prev = (double)t_ret;
+        if (flag == CV_ROOT_RETURN) {
+            int found[SOLVER_MAX_ROOTS] = {0};
+            CVodeGetRootInfo(s->cvode, found);
+            for (int i = 0; i < s->problem.n_roots && *root < 0; ++i)
+                if (found[i] != 0) *root = i;
+            break;
+        }
     } while (t_ret < t_end);
     if (flag < 0) {
-        snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", DEA_NUM((double)t_ret), flag,
-                 d->message[0] ? d->message : "no message");
+        snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", TXT_NUM((double)t_ret), flag,
+                 s->message[0] ? s->message : "no message");
         return -1;
     }
-    d->t_solver = (double)t_ret;
-    const double *yv = N_VGetArrayPointer(d->y);
-    for (int i = 0; i < DEA_NODE; ++i) y[i] = yv[i];
-    for (int i = 0; i < DEA_NQUAD; ++i) y[DEA_NODE + i] = e[i];
+    s->t_solver = (double)t_ret;
+    *t_reached = (double)t_ret;
+    const double *yv = N_VGetArrayPointer(s->y);
+    for (int i = 0; i < n; ++i) y[i] = yv[i];
+    for (int i = 0; i < nq; ++i) y[n + i] = q[i];
     return 0;
 }
 
-void cvd_clear_stats(CvodeDriver *d)
+void solver_clear_stats(Solver *s)
 {
-    d->stats_cleared = 1;
-    d->restarts = 0;
-    d->base = (SolverStats){0, 0, 0, 0};
+    s->stats_cleared = 1;
+    s->restarts = 0;
+    s->base = (SolverStats){0, 0, 0, 0};
 }
 
-SolverStats cvd_stats(const CvodeDriver *d)
+SolverStats solver_stats(const Solver *s)
 {
-    if (d->stats_cleared) return (SolverStats){0, 0, 0, 0};
-    SolverStats s = {0, 0, 0, d->restarts};
-    if (d->initialised) {
-        CVodeGetNumSteps(d->cvode, &s.steps);
-        CVodeGetNumRhsEvals(d->cvode, &s.rhs_evals);
-        CVodeGetNumJacEvals(d->cvode, &s.jac_evals);
+    if (s->stats_cleared) return (SolverStats){0, 0, 0, 0};
+    SolverStats st = {0, 0, 0, s->restarts};
+    if (s->initialised) {
+        CVodeGetNumSteps(s->cvode, &st.steps);
+        CVodeGetNumRhsEvals(s->cvode, &st.rhs_evals);
+        CVodeGetNumJacEvals(s->cvode, &st.jac_evals);
     }
-    s.steps += d->base.steps;
-    s.rhs_evals += d->base.rhs_evals;
-    s.jac_evals += d->base.jac_evals;
-    return s;
+    st.steps += s->base.steps;
+    st.rhs_evals += s->base.rhs_evals;
+    st.jac_evals += s->base.jac_evals;
+    return st;
 }

@@ -3,8 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-
-#include "model_variables.h"
+#include <string.h>
 
 double dea_trajectory_position(const DeaTrajectory *tr, double t)
 {
@@ -33,75 +32,14 @@ void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, d
     *x_max = hi;
 }
 
-const char *dea_num(char *buf, double v)
-{
-    for (int digits = 6; digits <= 17; ++digits) {
-        snprintf(buf, 32, "%.*g", digits, v);
-        if (!isfinite(v) || strtod(buf, NULL) == v) break;
-    }
-    return buf;
-}
-
-const char *dea_bound(char *buf, double v)
-{
-    snprintf(buf, 32, "%.6g", v);
-    return buf;
-}
-
-int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len)
-{
-    const char *allowed = NULL;
-    switch (range) {
-    case RANGE_ANY:
-        if (!isfinite(value)) allowed = "a finite number";
-        break;
-    case RANGE_POSITIVE:
-        if (!(isfinite(value) && value > 0.0)) allowed = "(0, inf)";
-        break;
-    case RANGE_NONNEGATIVE:
-        if (!(isfinite(value) && value >= 0.0)) allowed = "[0, inf)";
-        break;
-    case RANGE_AT_LEAST_ONE:
-        if (!(isfinite(value) && value >= 1.0)) allowed = "[1, inf)";
-        break;
-    case RANGE_FRACTION:
-        if (!(value >= 0.0 && value <= 1.0)) allowed = "[0, 1]";
-        break;
-    case RANGE_BOOLEAN:
-        if (!(value == 0.0 || value == 1.0)) allowed = "false or true";
-        break;
-    case RANGE_COUNT:
-        if (!(value >= 1.0 && value <= 2147483647.0)) allowed = "integers >= 1";
-        break;
-    case RANGE_BDF_ORDER:
-        if (!(value >= 1.0 && value <= 5.0)) allowed = "integers 1 to 5";
-        break;
-    }
-    if (allowed == NULL) return 0;
-    snprintf(msg, msg_len, "%s = %s is out of range: allowed range is %s", name, DEA_NUM(value), allowed);
-    return -1;
-}
-
-/* Value of a parameter in the struct, as a double, from its table entry. */
-static double param_value(const DeaParams *p, const VarInfo *v)
-{
-    const char *base = (const char *)p + v->offset;
-    return v->type == VT_REAL ? *(const double *)base : (double)*(const int *)base;
-}
-
 int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
 {
-    for (size_t i = 0; i < DEA_NVARS; ++i) {
-        const VarInfo *v = &DEA_VAR_TABLE[i];
-        if (v->causality != VC_PARAMETER) continue;
-        if (dea_range_check(v->range, v->name, param_value(p, v), msg, msg_len)) return -1;
-    }
     const double c_sum = p->prony.c1 + p->prony.c2;
     if (c_sum > 1.0) {
         snprintf(msg, msg_len,
                  "prony.c1 + prony.c2 = %s (c1 = %s, c2 = %s) is out of range: allowed range "
                  "is [0, 1], so that c0 = 1 - c1 - c2 >= 0 (eq. 14)",
-                 DEA_NUM(c_sum), DEA_NUM(p->prony.c1), DEA_NUM(p->prony.c2));
+                 TXT_NUM(c_sum), TXT_NUM(p->prony.c1), TXT_NUM(p->prony.c2));
         return -1;
     }
     /* eq. (13) is a stable (increasing) elastic response when every term is */
@@ -110,7 +48,7 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         snprintf(msg, msg_len,
                  "ogden.mu1 * ogden.alpha1 = %s and ogden.mu2 * ogden.alpha2 = %s are out of "
                  "range: each must be >= 0 and their sum > 0 for a stable elastic response (eq. 13)",
-                 DEA_NUM(ma1), DEA_NUM(ma2));
+                 TXT_NUM(ma1), TXT_NUM(ma2));
         return -1;
     }
 
@@ -136,8 +74,8 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
                  "film.eps_r = %s and film.E_breakdown = %s V/m are out of range: the Maxwell stress "
                  "at the breakdown field, eps0 eps_r E_breakdown^2 (eq. 6), would exceed 2^1000 Pa; "
                  "allowed range of film.eps_r is [1, %s] at this E_breakdown",
-                 DEA_NUM(p->film.eps_r), DEA_NUM(p->film.E_breakdown),
-                 DEA_BOUND(DEA_MAGNITUDE_LIMIT / (VACUUM_PERMITTIVITY * p->film.E_breakdown * p->film.E_breakdown)));
+                 TXT_NUM(p->film.eps_r), TXT_NUM(p->film.E_breakdown),
+                 TXT_BOUND(DEA_MAGNITUDE_LIMIT / (VACUUM_PERMITTIVITY * p->film.E_breakdown * p->film.E_breakdown)));
         return -1;
     }
 
@@ -154,8 +92,8 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
                      "frame.r_s0 = %s m is out of range: links frame.r_c = %s m and frame.r_r = %s m "
                      "reach (%s, %s) m, and the model holds %g (r_c + r_r) inside those ends: allowed "
                      "range is [%.9g, %.9g] m",
-                     DEA_NUM(p->frame.r_s0), DEA_NUM(p->frame.r_c), DEA_NUM(p->frame.r_r), DEA_BOUND(glo),
-                     DEA_BOUND(ghi), FRAME_REACH_MARGIN, lo, hi);
+                     TXT_NUM(p->frame.r_s0), TXT_NUM(p->frame.r_c), TXT_NUM(p->frame.r_r), TXT_BOUND(glo),
+                     TXT_BOUND(ghi), FRAME_REACH_MARGIN, lo, hi);
             return -1;
         }
         /* the film must stay finite wherever the frame can take it */
@@ -250,7 +188,7 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
         const double room = ln_limit - log(fabs(mu));
         if (!(room > 0.0)) {
             snprintf(msg, msg_len, "%s = %s Pa is out of range: allowed range is [-%s, %s] (2^1000)", MU[k],
-                     DEA_NUM(mu), DEA_BOUND(DEA_MAGNITUDE_LIMIT), DEA_BOUND(DEA_MAGNITUDE_LIMIT));
+                     TXT_NUM(mu), TXT_BOUND(DEA_MAGNITUDE_LIMIT), TXT_BOUND(DEA_MAGNITUDE_LIMIT));
             return -1;
         }
         /* the largest |ln| of the growing power over the stretch range */
@@ -261,8 +199,8 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
             snprintf(msg, msg_len,
                      "%s = %s is out of range: allowed range is %s%s%s over the stretch lambda = %s to %s %s "
                      "(beyond it %s lambda^%s of eq. 13 exceeds 2^1000 Pa)",
-                     ALPHA[k], DEA_NUM(a), a > 0.0 ? "[0, " : "[-", DEA_BOUND(a_max), a > 0.0 ? "]" : ", 0]",
-                     DEA_BOUND(x_lo / m->geom.x_ref), DEA_BOUND(x_hi / m->geom.x_ref), what, MU[k], ALPHA[k]);
+                     ALPHA[k], TXT_NUM(a), a > 0.0 ? "[0, " : "[-", TXT_BOUND(a_max), a > 0.0 ? "]" : ", 0]",
+                     TXT_BOUND(x_lo / m->geom.x_ref), TXT_BOUND(x_hi / m->geom.x_ref), what, MU[k], ALPHA[k]);
             return -1;
         }
     }
@@ -270,7 +208,7 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
         snprintf(msg, msg_len,
                  "x = %s to %s m %s is out of range: the film's thickness (eq. 1), capacitance (eq. 2) "
                  "and elastic stress (eq. 13) stay within 2^-1000 to 2^1000 for x in [%s, %s] m only",
-                 DEA_NUM(x_lo), DEA_NUM(x_hi), what, DEA_BOUND(m->film_x_min), DEA_BOUND(m->film_x_max));
+                 TXT_NUM(x_lo), TXT_NUM(x_hi), what, TXT_BOUND(m->film_x_min), TXT_BOUND(m->film_x_max));
         return -1;
     }
     return 0;
@@ -279,7 +217,7 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
 int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len)
 {
     if (!(isfinite(x) && x > 0.0)) {
-        snprintf(msg, msg_len, "%s = %s m is out of range: allowed range is (0, inf)", what, DEA_NUM(x));
+        snprintf(msg, msg_len, "%s = %s m is out of range: allowed range is (0, inf)", what, TXT_NUM(x));
         return -1;
     }
     if (m->frame_enabled && !frame_reaches(&m->frame, x)) {
@@ -289,7 +227,7 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
         snprintf(msg, msg_len,
                  "%s = %s m is out of range: the frame (r_c = %s m, r_r = %s m) reaches (%s, %s) m, and "
                  "the model holds %g (r_c + r_r) inside those ends (eqs. 26-29): allowed range is [%.9g, %.9g] m",
-                 what, DEA_NUM(x), DEA_NUM(m->frame.r_c), DEA_NUM(m->frame.r_r), DEA_BOUND(glo), DEA_BOUND(ghi),
+                 what, TXT_NUM(x), TXT_NUM(m->frame.r_c), TXT_NUM(m->frame.r_r), TXT_BOUND(glo), TXT_BOUND(ghi),
                  FRAME_REACH_MARGIN, lo, hi);
         return -1;
     }
@@ -300,14 +238,14 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
         char cause[96];
         if (!(lo <= hi)) {
             snprintf(msg, msg_len, "%s = %s m is out of range: the film model holds nowhere with these parameters "
-                     "(%s and %s cannot both stay within 2^1000)", what, DEA_NUM(x),
+                     "(%s and %s cannot both stay within 2^1000)", what, TXT_NUM(x),
                      film_bound_name(min_by, (char[96]){0}, 96), film_bound_name(max_by, cause, sizeof cause));
             return -1;
         }
         snprintf(msg, msg_len,
                  "%s = %s m is out of range: allowed range is [%.9g, %.9g] m, where %s stays within "
                  "[2^-1000, 2^1000]",
-                 what, DEA_NUM(x), lo, hi, film_bound_name(x < lo ? min_by : max_by, cause, sizeof cause));
+                 what, TXT_NUM(x), lo, hi, film_bound_name(x < lo ? min_by : max_by, cause, sizeof cause));
         return -1;
     }
     return 0;
@@ -470,4 +408,161 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
     scale[ST_H2] = fmax(s, fabs(y[ST_H2]));
     /* energies: the electrostatic energy scale C V^2 */
     for (int i = ST_EB; i <= ST_WEM; ++i) scale[i] = fmax(C * V * V, fabs(y[i]));
+}
+
+/* ---- points, rates and outputs in the point form, with their partials ---- */
+
+DeaPoint dea_point_on(const DeaTrajectory *tr, double t)
+{
+    return (DeaPoint){dea_trajectory_position(tr, t), dea_trajectory_velocity(tr, t), tr->a0, tr->V_B, tr->V_B};
+}
+
+void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double ydot[DEA_NSTATES])
+{
+    /* the same operations as dea_rhs on a trajectory, plus the drive of a
+     * V_B that differs from V_ref (zero on a trajectory) */
+    const double C = film_capacitance(&m->geom, p->x);
+    const double dC_dt = film_capacitance_dx(&m->geom, p->x) * p->v;
+    ydot[ST_U] = film_deficit_rate(&m->circ, C, dC_dt, y[ST_U], p->V_ref);
+    if (p->V_B != p->V_ref) ydot[ST_U] += (p->V_B - p->V_ref) / m->circ.R_E;
+    qlv_history_rates(&m->prony, elastic_stress(m, p->x), &y[ST_H1], &ydot[ST_H1]);
+    const double q = film_charge_from_deficit(&m->circ, y[ST_U], C, p->V_ref);
+    const double V_DE = q / C;
+    const double i_B = film_deficit_current(&m->circ, C, p->V_B, y[ST_U], C, p->V_ref);
+    ydot[ST_EB] = p->V_B * i_B;
+    ydot[ST_ERE] = m->circ.R_E * i_B * i_B;
+    ydot[ST_ERL] = V_DE * V_DE / m->circ.R_L;
+    ydot[ST_WEM] = -film_maxwell_force(&m->geom, q, p->x) * p->v;
+}
+
+/* The electrical quantities at a point and their derivatives with respect
+ * to u (the deficit) and x, u relative to (x, V_ref). */
+typedef struct {
+    double C, dC, d2C;        /* capacitance and its x derivatives */
+    double q, dq_dx;          /* dq/du = 1 */
+    double V, dV_du, dV_dx;   /* V_DE */
+    double i, di_du, di_dx;   /* i_B; di/dV_B = 1/R_E */
+    double F, dF_du, dF_dx;   /* F_em */
+} ElectricalPartials;
+
+static ElectricalPartials electrical_partials(const DeaModel *m, const DeaPoint *p, double u)
+{
+    ElectricalPartials e;
+    const FilmCircuit *c = &m->circ;
+    const double k = film_divider(c);
+    e.C = film_capacitance(&m->geom, p->x);
+    e.dC = film_capacitance_dx(&m->geom, p->x);
+    e.d2C = e.dC / p->x; /* C = c x^2: C'' = 2c = C'/x */
+    e.q = film_charge_from_deficit(c, u, e.C, p->V_ref);
+    e.dq_dx = k * e.dC * p->V_ref;
+    e.V = e.q / e.C;
+    e.dV_du = 1.0 / e.C;
+    e.dV_dx = e.dC * (k * p->V_ref - e.V) / e.C;
+    e.i = film_deficit_current(c, e.C, p->V_B, u, e.C, p->V_ref);
+    e.di_du = -e.dV_du / c->R_E;
+    e.di_dx = -e.dV_dx / c->R_E;
+    /* F_em = -q^2 / (C x) (eq. 7): the coefficient first, as in the value */
+    const double per_q2 = film_maxwell_force(&m->geom, 1.0, p->x); /* -1/(C x) */
+    e.F = film_maxwell_force(&m->geom, e.q, p->x);
+    e.dF_du = 2.0 * per_q2 * e.q;
+    e.dF_dx = 2.0 * per_q2 * e.q * e.dq_dx - 3.0 * e.F / p->x;
+    return e;
+}
+
+void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES],
+                        double J[DEA_NSTATES][DEA_NSTATES], double Jin[DEA_NSTATES][DEA_NINPUTS])
+{
+    for (int i = 0; i < DEA_NSTATES; ++i) {
+        for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
+        for (int k = 0; k < DEA_NINPUTS; ++k) Jin[i][k] = 0.0;
+    }
+    const FilmCircuit *c = &m->circ;
+    const ElectricalPartials e = electrical_partials(m, p, y[ST_U]);
+    const double g = 1.0 / c->R_E + 1.0 / c->R_L, k = film_divider(c);
+    /* du/dt = (V_B - V_ref)/R_E - u g / C - k V_ref C' v (eq. 4, deficit form) */
+    J[ST_U][ST_U] = film_charge_rate_dq(c, e.C);
+    Jin[ST_U][IN_V_B] = 1.0 / c->R_E;
+    Jin[ST_U][IN_X] = y[ST_U] * g * e.dC / (e.C * e.C) - k * p->V_ref * e.d2C * p->v;
+    Jin[ST_U][IN_V] = -k * p->V_ref * e.dC;
+    /* dh_i/dt = -nu_i (c_i sigma_e(x) + h_i) (eqs. 21-22) */
+    const double lambda = film_stretch(&m->geom, p->x);
+    const double dse_dx = ogden_stiffness(&m->ogden, lambda, m->geom.lambda_p) / m->geom.x_ref;
+    for (int b = 0; b < PRONY_TERMS; ++b) {
+        J[ST_H1 + b][ST_H1 + b] = -m->prony.nu[b];
+        Jin[ST_H1 + b][IN_X] = -m->prony.nu[b] * m->prony.c[b] * dse_dx;
+    }
+    /* the energy rates: V_B i, R_E i^2, V_DE^2 / R_L, -F_em v */
+    J[ST_EB][ST_U] = p->V_B * e.di_du;
+    Jin[ST_EB][IN_X] = p->V_B * e.di_dx;
+    Jin[ST_EB][IN_V_B] = e.i + p->V_B / c->R_E;
+    J[ST_ERE][ST_U] = 2.0 * c->R_E * e.i * e.di_du;
+    Jin[ST_ERE][IN_X] = 2.0 * c->R_E * e.i * e.di_dx;
+    Jin[ST_ERE][IN_V_B] = 2.0 * e.i;
+    J[ST_ERL][ST_U] = 2.0 * e.V * e.dV_du / c->R_L;
+    Jin[ST_ERL][IN_X] = 2.0 * e.V * e.dV_dx / c->R_L;
+    J[ST_WEM][ST_U] = -e.dF_du * p->v;
+    Jin[ST_WEM][IN_X] = -e.dF_dx * p->v;
+    Jin[ST_WEM][IN_V] = -e.F;
+}
+
+void dea_outputs_at(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputs *out)
+{
+    const DeaChargeRef ref = {p->x, p->V_ref};
+    dea_outputs(m, p->x, p->a, p->V_B, y, &ref, out);
+}
+
+void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputPartials *d)
+{
+    memset(d, 0, sizeof *d);
+    const ElectricalPartials e = electrical_partials(m, p, y[ST_U]);
+    DeaOutputs *dx = &d->by_input[IN_X], *du = &d->by_state[ST_U];
+    const FilmCircuit *c = &m->circ;
+    const double z = film_thickness(&m->geom, p->x);
+    /* geometry, eqs. (1)-(2) */
+    dx->lambda = 1.0 / m->geom.x_ref;
+    dx->z = -z / p->x;
+    dx->C_DE = e.dC;
+    /* the electrical subsystem */
+    dx->q = e.dq_dx, du->q = 1.0;
+    dx->V_DE = e.dV_dx, du->V_DE = e.dV_du;
+    dx->i_B = e.di_dx, du->i_B = e.di_du, d->by_input[IN_V_B].i_B = 1.0 / c->R_E;
+    dx->E_field = e.dV_dx / z + e.V / (z * p->x), du->E_field = e.dV_du / z;
+    dx->P_B = p->V_B * e.di_dx, du->P_B = p->V_B * e.di_du, d->by_input[IN_V_B].P_B = e.i + p->V_B / c->R_E;
+    dx->W_es = 0.5 * (e.dq_dx * e.V + e.q * e.dV_dx), du->W_es = e.V;
+    dx->F_em = e.dF_dx, du->F_em = e.dF_du;
+    /* the film, eq. (23): F_ve = z'y'/lambda (sigma_e + h1 + h2) */
+    const double lambda = film_stretch(&m->geom, p->x);
+    const double sigma = qlv_stress(elastic_stress(m, p->x), &y[ST_H1]);
+    const double area = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, 1.0);
+    const double K_e = ogden_stiffness(&m->ogden, lambda, m->geom.lambda_p);
+    dx->sigma_ve = K_e / m->geom.x_ref;
+    dx->F_ve = area * (K_e - sigma / lambda) / m->geom.x_ref;
+    for (int b = 0; b < PRONY_TERMS; ++b) {
+        d->by_state[ST_H1 + b].sigma_ve = 1.0;
+        d->by_state[ST_H1 + b].F_ve = area;
+        d->by_state[ST_H1 + b].F_f = area;
+        d->by_state[ST_H1 + b].F_a = area;
+    }
+    dx->F_f = dx->F_ve + dx->F_em, du->F_f = du->F_em;
+    /* the frame, eqs. (26)-(38) */
+    if (m->frame_enabled) {
+        const FrameState fs = frame_state(&m->frame, &m->frame_ref, p->x);
+        dx->F_s = frame_stiffness(&m->frame, &fs);
+        d->by_input[IN_A].F_s = m->moving_mass;
+        dx->U_s = fs.spring_force;
+        dx->theta_c = fs.k.beta_c;
+        dx->theta_r = fs.k.beta_r;
+    }
+    dx->F_a = dx->F_f + dx->F_s, du->F_a = du->F_f;
+    d->by_input[IN_A].F_a = d->by_input[IN_A].F_s;
+    /* the energy integrals are states themselves */
+    d->by_state[ST_EB].E_B = d->by_state[ST_ERE].E_RE = d->by_state[ST_ERL].E_RL = d->by_state[ST_WEM].W_em = 1.0;
+}
+
+void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double g[2])
+{
+    DeaOutputs o;
+    dea_outputs_at(m, p, y, &o);
+    g[0] = o.F_f;
+    g[1] = fabs(o.E_field) - m->E_breakdown;
 }

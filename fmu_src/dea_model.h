@@ -1,12 +1,14 @@
 /* Assembly of the seed's subsystems into one ODE (eq. 4 and eqs. 19-22) and
- * the algebraic forces around it (eqs. 5, 7, 23, 38).
+ * the algebraic forces around it (eqs. 5, 7, 23, 38), with the analytic
+ * partial derivatives of both.
  *
  * The platform position x(t) is imposed from outside, so the frame and the
  * platform inertia are algebraic: they add to the thrust but carry no state.
  * The states are the electrode charge (as its deficit from the quasi-static
  * charge, see film_electrical.h), the two Prony history stresses and
  * four energy integrals that make the energy balance exact to the solver's
- * tolerance.  Pure functions over plain structs. */
+ * tolerance.  Pure functions over plain structs; nothing here knows of an
+ * FMU (the variable table and the instance are the binding's). */
 #ifndef DEA_MODEL_H
 #define DEA_MODEL_H
 
@@ -15,6 +17,7 @@
 #include "film_electrical.h"
 #include "film_qlv.h"
 #include "frame.h"
+#include "text.h"
 
 /* Parameters, named as in the FMU contract (film.x_ref is film.x_ref). */
 typedef struct {
@@ -36,10 +39,6 @@ typedef struct {
         double r_c, r_r, r_s0, K1, K2, K3, m_s;
     } frame;
     double g;
-    struct {
-        int max_steps, max_order, max_err_test_fails, max_conv_fails;
-        double h_max;
-    } solver;
 } DeaParams;
 
 /* Inputs of the contract: the source voltage and the imposed trajectory. */
@@ -52,7 +51,6 @@ typedef struct {
     double F_a, F_f, F_ve, F_em, F_s;
     double q, V_DE, i_B, C_DE, lambda, E_field;
     double z, sigma_ve, P_B, W_es, E_B, E_RE, E_RL, W_em, U_s, theta_c, theta_r;
-    int solver_steps, solver_rhs_evals, solver_jac_evals, solver_restarts; /* filled by the FMI layer */
 } DeaOutputs;
 
 enum {
@@ -118,36 +116,12 @@ double dea_trajectory_velocity(const DeaTrajectory *tr, double t);
 /* Smallest and largest position over [t_from, t_to]. */
 void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, double *x_min, double *x_max);
 
-/* The physical range of one parameter, as declared in the variable table. */
-typedef enum {
-    RANGE_ANY,          /* any finite value */
-    RANGE_POSITIVE,     /* (0, inf) */
-    RANGE_NONNEGATIVE,  /* [0, inf) */
-    RANGE_AT_LEAST_ONE, /* [1, inf) */
-    RANGE_FRACTION,     /* [0, 1] */
-    RANGE_BOOLEAN,      /* false or true */
-    RANGE_COUNT,        /* integer >= 1 */
-    RANGE_BDF_ORDER     /* integer 1 to 5 */
-} DeaRange;
-
-/* Shortest decimal text that reads back as exactly v ("0.005", not
- * "0.0050000000000000001"), in buf of at least 32 chars; returns buf. */
-const char *dea_num(char *buf, double v);
-/* The same in a temporary buffer that lives until the end of the enclosing
- * full expression's block: for message arguments. */
-#define DEA_NUM(v) dea_num((char[32]){0}, (v))
-/* Bounds derived from other values (a linkage's reach) are shown to six
- * digits: 0.0111, not 0.011099999999999999. */
-#define DEA_BOUND(v) dea_bound((char[32]){0}, (v))
-const char *dea_bound(char *buf, double v);
-
-/* 0 if value lies in range, else -1 with "name = value is out of range:
- * allowed range is ..." in msg. */
-int dea_range_check(DeaRange range, const char *name, double value, char *msg, size_t msg_len);
-
-/* Checks every parameter against its physical range and builds the model.
- * Returns 0, or -1 with a message naming the parameter, its value and the
- * allowed range in msg. */
+/* Builds the model from parameters that each lie in their physical range
+ * (the binding's table checks those one by one), checking what only holds
+ * together: c1 + c2 <= 1, a stable Ogden response, the Maxwell stress at
+ * breakdown, the frame's reach of r_s0 and the film's finite range over it.
+ * Returns 0, or -1 with a message naming the parameters, their values and
+ * the allowed range in msg. */
 int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len);
 /* The film's finite range: positions at which its thickness (eq. 1),
  * capacitance (eq. 2) and every power of its elastic stress (eq. 13) stay
@@ -193,6 +167,41 @@ double dea_charge(const DeaModel *m, const double y[DEA_NSTATES], const DeaCharg
  * the charge (a jump of x or V_B does not move charge instantly). */
 void dea_rebase_charge(const DeaModel *m, double y[DEA_NSTATES], const DeaChargeRef *from,
                        const DeaChargeRef *to);
+/* The point the model is evaluated at: position, velocity and acceleration
+ * of the platform, the source voltage, and V_ref, the voltage the charge
+ * deficit refers to (q = u + k C(x) V_ref).  On a Co-Simulation step V_ref
+ * is the step's V_B; in Model Exchange it is V_B at the last event, and a
+ * V_B that differs from it drives the deficit through (V_B - V_ref) / R_E. */
+typedef struct {
+    double x, v, a, V_B, V_ref;
+} DeaPoint;
+
+/* Indices of the inputs, for the partial derivatives. */
+enum { IN_V_B, IN_X, IN_V, IN_A, DEA_NINPUTS };
+
+/* The point on a trajectory at time t (V_ref = V_B). */
+DeaPoint dea_point_on(const DeaTrajectory *tr, double t);
+/* Rates of all DEA_NSTATES states at a point, u relative to (x, V_ref):
+ * for a trajectory's point, the same numbers as dea_rhs. */
+void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double ydot[DEA_NSTATES]);
+/* Partial derivatives of those rates: J[i][j] = d ydot_i / d y_j and
+ * Jin[i][k] = d ydot_i / d input_k (IN_V_B ... IN_A). */
+void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES],
+                        double J[DEA_NSTATES][DEA_NSTATES], double Jin[DEA_NSTATES][DEA_NINPUTS]);
+/* All outputs at a point, u relative to (x, V_ref). */
+void dea_outputs_at(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputs *out);
+/* Partial derivatives of every output at a point: by_input[k] holds
+ * d(each output)/d input_k in the layout of DeaOutputs, by_state[j] the
+ * same for state j (u relative to (x, V_ref), so that d q / d x = k C' V_ref). */
+typedef struct {
+    DeaOutputs by_input[DEA_NINPUTS];
+    DeaOutputs by_state[DEA_NSTATES];
+} DeaOutputPartials;
+void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputPartials *d);
+/* Root functions of a point: the film force F_f (losing tension at 0) and
+ * |E| - film.E_breakdown (the breakdown field), for an early return. */
+void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double g[2]);
+
 /* A natural magnitude of each state at the inputs, for absolute tolerances. */
 void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA_NSTATES],
                       double scale[DEA_NSTATES]);

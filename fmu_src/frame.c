@@ -103,6 +103,29 @@ double frame_spring_force(const FrameParams *p, double r_s)
     return frame_state(p, &ref, r_s).spring_force;
 }
 
+double frame_stiffness(const FrameParams *p, const FrameState *st)
+{
+    const FrameKinematics *k = &st->k;
+    const double sc = sin(k->theta_c), cc = cos(k->theta_c);
+    const double xi = sqrt(p->r_r * p->r_r - p->r_c * p->r_c * sc * sc);
+    const double r2 = p->r_c * p->r_c;
+    /* d/dr_s of S_c, C_c and xi along the linkage (d theta_c / dr_s = beta_c) */
+    const double dS = cc * k->beta_c, dC = -sc * k->beta_c;
+    const double dxi = -r2 * sc * cc * k->beta_c / xi;
+    /* eq. (29): beta_c = 1 / D with D = -r_c^2 S C / xi - r_c S */
+    const double dD = -r2 * ((dS * cc + sc * dC) / xi - sc * cc * dxi / (xi * xi)) - p->r_c * dS;
+    const double dbeta_c = -k->beta_c * k->beta_c * dD;
+    /* beta_r = -r_c C beta_c / xi */
+    const double dbeta_r = -p->r_c * (dC * k->beta_c / xi + cc * dbeta_c / xi - cc * k->beta_c * dxi / (xi * xi));
+    const double *d = st->deflection;
+    const double e_c = p->K[0] * d[0] + p->K[1] * d[1];
+    const double e_r = -p->K[1] * d[1] + p->K[2] * d[2];
+    /* the joints turn as [beta_c, beta_c - beta_r, beta_r] */
+    const double de_c = p->K[0] * k->beta_c + p->K[1] * (k->beta_c - k->beta_r);
+    const double de_r = -p->K[1] * (k->beta_c - k->beta_r) + p->K[2] * k->beta_r;
+    return 2.0 * (dbeta_c * e_c + k->beta_c * de_c + dbeta_r * e_r + k->beta_r * de_r);
+}
+
 double frame_force(const FrameState *st, double moving_mass, double a, double g)
 {
     return st->spring_force + moving_mass * (a + g);

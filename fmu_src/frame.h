@@ -69,6 +69,9 @@ double frame_joint_energy(const FrameParams *p, double r_s);
 /* Elastic frame force 2 T^t e_Cm of eq. (38): the force on the platform along
  * x from the joint springs of both halves (positive = must be pulled out). */
 double frame_spring_force(const FrameParams *p, double r_s);
+/* d(spring force)/d r_s at a computed state: the frame's stiffness, from the
+ * derivative of eq. (29) (d beta / d r_s) and of the joint torques. */
+double frame_stiffness(const FrameParams *p, const FrameState *st);
 /* Whole frame force of eq. (38) at a computed state: springs plus the
  * platform inertia and gravity of eq. (30), 2 e_Is = (m_s + m_eq)(a + g). */
 double frame_force(const FrameState *st, double moving_mass, double a, double g);

@@ -1,35 +1,70 @@
-/* Writes modelDescription.xml from the variable table (model_variables.h),
- * so that the value references, units and dependencies the binary uses and
- * the ones the XML declares cannot drift apart.
- * Usage: gen_model_description OUTPUT.xml */
+/* Writes an FMU's interface from its one variable table (the binding's
+ * MODEL_VARIABLES), with the capabilities and log categories the runtime
+ * uses (instance.h), so that what the binary does and what its
+ * model descriptions declare cannot drift apart:
+ *
+ *   gen_model_description token OUT.c    the interface token as C (INST_TOKEN)
+ *   gen_model_description fmi2 OUT.xml   FMI 2.0, Co-Simulation and Model Exchange
+ *   gen_model_description fmi3 OUT.xml   FMI 3.0, Co-Simulation and Model Exchange
+ *
+ * The token is a hash of what a tool can rely on: every variable's
+ * reference, name, type, causality, variability, unit, start, range and
+ * dependencies, and the layout of the saved state.  It changes when the
+ * interface does, not when a comment in a source file does. */
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "model_variables.h"
+#include "instance.h"
+#include "instance_state.h"
 
-#ifndef DEA_GUID
-#error "DEA_GUID must be defined by the build"
-#endif
-#ifndef DEA_VERSION
-#define DEA_VERSION "0.0.0"
+#ifndef MODEL_VERSION
+#define MODEL_VERSION "0.0.0"
 #endif
 
-typedef struct {
-    const char *name;
-    int kg, m, s, A, rad;
-} UnitInfo;
+static const VarInfo VARS[] = {MODEL_VARIABLES(VAR_INFO)};
+#define NVARS (sizeof VARS / sizeof VARS[0])
+static const UnitInfo UNITS[] = {MODEL_UNITS(UNIT_INFO)};
+#define NUNITS (sizeof UNITS / sizeof UNITS[0])
+#define LOG_ROW(id, name, description) {name, description},
+static const struct {
+    const char *name, *description;
+} LOGS[] = {INST_LOG_CATEGORIES(LOG_ROW)};
+#define NLOGS (sizeof LOGS / sizeof LOGS[0])
 
-#define UNIT_INFO(name, kg, m, s, A, rad) {name, kg, m, s, A, rad},
-static const UnitInfo UNITS[] = {DEA_UNITS(UNIT_INFO)};
-#define N_UNITS (sizeof UNITS / sizeof UNITS[0])
+/* ---- the token -------------------------------------------------------------------- */
 
-/* The full table rows, as text for the XML. */
-typedef struct {
-    const char *causality, *variability, *type;
-} VarText;
-#define VAR_TEXT(vr, name, type, caus, variab, init, field, unit, start, range, dep, desc) \
-    {#caus, #variab, #type},
-static const VarText VAR_TEXTS[] = {DEA_VARIABLES(VAR_TEXT)};
+static uint64_t fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+static void hash_text(uint64_t h[2], const char *text)
+{
+    h[0] = fnv(h[0], text, strlen(text) + 1);
+    h[1] = fnv(h[1], text, strlen(text) + 1);
+}
+
+static void token(char out[40])
+{
+    uint64_t h[2] = {1469598103934665603ull, 0x84222325cbf29ce4ull};
+    char row[512];
+    for (size_t i = 0; i < NVARS; ++i) {
+        const VarInfo *v = &VARS[i];
+        snprintf(row, sizeof row, "%u|%s|%d|%d|%d|%d|%d|%zu|%s|%.17g|%d|%u|%u", v->vr, v->name, v->type, v->causality,
+                 v->variability, v->initial, v->group, v->offset, v->unit, v->start, v->range, v->dep, v->der);
+        hash_text(h, row);
+    }
+    snprintf(row, sizeof row, "%s|%zu|%u|%d|%d", MODEL_IDENTIFIER, sizeof(DynState), BLOB_FORMAT, MODEL_NSTATES,
+             MODEL_NEVENT_INDICATORS);
+    hash_text(h, row);
+    snprintf(out, 40, "{%08x-%04x-%04x-%04x-%012llx}", (unsigned)(h[0] >> 32), (unsigned)(h[0] >> 16) & 0xffffu,
+             (unsigned)h[0] & 0xffffu, (unsigned)(h[1] >> 48), (unsigned long long)(h[1] & 0xffffffffffffull));
+}
+
+/* ---- shared helpers ------------------------------------------------------------------ */
 
 static void put_escaped(FILE *f, const char *s)
 {
@@ -44,33 +79,33 @@ static void put_escaped(FILE *f, const char *s)
     }
 }
 
-static void lower(const char *in, char *out, size_t n)
+static const char *causality(const VarInfo *v)
 {
-    size_t i = 0;
-    for (; in[i] && i + 1 < n; ++i) out[i] = (char)(in[i] >= 'A' && in[i] <= 'Z' ? in[i] + 32 : in[i]);
-    out[i] = '\0';
+    static const char *const t[] = {"input", "output", "parameter", "local"};
+    return t[v->causality];
 }
 
-/* 1-based index of the variable with value reference vr. */
-static size_t index_of(unsigned vr)
+static const char *variability(const VarInfo *v)
 {
-    for (size_t i = 0; i < DEA_NVARS; ++i)
-        if (DEA_VAR_TABLE[i].vr == vr) return i + 1;
-    return 0;
+    static const char *const t[] = {"continuous", "discrete", "fixed"};
+    return t[v->variability];
 }
 
 /* Declared type name for a unit: "Type_" followed by the unit with '/' and
- * '.' spelt out, so that every Real refers to a SimpleType. */
+ * '.' spelt out. */
 static void type_for_unit(const char *unit, char *out, size_t n)
 {
+    if (strcmp(unit, "1") == 0) {
+        snprintf(out, n, "Type_dimensionless");
+        return;
+    }
     size_t k = (size_t)snprintf(out, n, "Type_");
-    for (const char *p = unit; *p && k + 5 < n; ++p) {
+    for (const char *p = unit; *p && k + 6 < n; ++p) {
         if (*p == '/') k += (size_t)snprintf(out + k, n - k, "_per_");
         else if (*p == '.') out[k++] = '_';
         else out[k++] = *p;
     }
     out[k] = '\0';
-    if (strcmp(unit, "1") == 0) snprintf(out, n, "Type_dimensionless");
 }
 
 static void put_base_unit(FILE *f, const UnitInfo *u)
@@ -84,86 +119,112 @@ static void put_base_unit(FILE *f, const UnitInfo *u)
     fputs("/>\n", f);
 }
 
-int main(int argc, char **argv)
+static int is_unknown_output(const VarInfo *v) { return v->causality == VC_OUTPUT; }
+static int is_state(const VarInfo *v)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: %s OUTPUT.xml\n", argv[0]);
-        return 2;
+    for (size_t i = 0; i < NVARS; ++i)
+        if (VARS[i].group == VG_DERIVATIVE && VARS[i].der == v->vr) return 1;
+    return 0;
+}
+static int is_derivative(const VarInfo *v) { return v->group == VG_DERIVATIVE; }
+
+/* The variable a dependency bit stands for: the k-th input, or the state
+ * with index k (the state whose derivative has field k). */
+static const VarInfo *dependency(unsigned bit)
+{
+    if (bit < 8) {
+        unsigned k = 0;
+        for (size_t i = 0; i < NVARS; ++i)
+            if (VARS[i].causality == VC_INPUT && k++ == bit) return &VARS[i];
+        return NULL;
     }
-    FILE *f = fopen(argv[1], "w");
-    if (!f) {
-        perror(argv[1]);
-        return 1;
-    }
-    for (size_t i = 1; i < DEA_NVARS; ++i)
-        if (DEA_VAR_TABLE[i].vr <= DEA_VAR_TABLE[i - 1].vr) {
-            fprintf(stderr, "model_variables.h: value references must increase (%s)\n",
-                    DEA_VAR_TABLE[i].name);
-            return 1;
+    for (size_t i = 0; i < NVARS; ++i)
+        if (VARS[i].group == VG_DERIVATIVE && VARS[i].offset == bit - 8)
+            for (size_t j = 0; j < NVARS; ++j)
+                if (VARS[j].vr == VARS[i].der) return &VARS[j];
+    return NULL;
+}
+
+static size_t index_of(const VarInfo *v) { return (size_t)(v - VARS) + 1; }
+
+/* ---- FMI 2.0 ------------------------------------------------------------------------- */
+
+static void fmi2_capabilities(FILE *f, const char *kind)
+{
+    fprintf(f, "  <%s modelIdentifier=\"%s\" needsExecutionTool=\"false\"\n", kind, MODEL_IDENTIFIER);
+    if (strcmp(kind, "CoSimulation") == 0)
+        fprintf(f, "    canHandleVariableCommunicationStepSize=\"%s\" canInterpolateInputs=\"false\"\n"
+                   "    maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\"\n",
+                INST_CAN_HANDLE_VARIABLE_STEP ? "true" : "false");
+    else
+        fprintf(f, "    completedIntegratorStepNotNeeded=\"%s\"\n", INST_NEEDS_COMPLETED_INTEGRATOR_STEP ? "false" : "true");
+    fprintf(f, "    canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\"\n"
+               "    canGetAndSetFMUstate=\"%s\" canSerializeFMUstate=\"%s\"\n"
+               "    providesDirectionalDerivative=\"%s\"/>\n",
+            INST_CAN_GET_SET_STATE ? "true" : "false", INST_CAN_SERIALIZE_STATE ? "true" : "false",
+            INST_PROVIDES_DIRECTIONAL_DERIVATIVES ? "true" : "false");
+}
+
+static void fmi2_dependencies(FILE *f, unsigned dep)
+{
+    fputs(" dependencies=\"", f);
+    int first = 1;
+    for (unsigned b = 0; b < 32; ++b)
+        if (dep & (1u << b)) {
+            const VarInfo *d = dependency(b);
+            if (!d) continue;
+            fprintf(f, first ? "%zu" : " %zu", index_of(d));
+            first = 0;
         }
+    fputs("\"", f);
+}
 
+static int write_fmi2(FILE *f, const char *tok)
+{
     fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    fprintf(f,
-            "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"ConstantForceDEA\" guid=\"%s\"\n"
-            "  description=\"Constant-force dielectric elastomer actuator: pure-shear VHB film (RC "
-            "circuit, Maxwell force, QLV Ogden/Prony film) in parallel with a compliant double "
-            "slider-crank frame\"\n"
-            "  version=\"%s\" generationTool=\"deasim gen_model_description\"\n"
-            "  variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">\n",
-            DEA_GUID, DEA_VERSION);
-    fprintf(f, "  <CoSimulation modelIdentifier=\"ConstantForceDEA\" needsExecutionTool=\"false\"\n"
-               "    canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\"\n"
-               "    maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\"\n"
-               "    canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\"\n"
-               "    canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\"\n"
-               "    providesDirectionalDerivative=\"false\"/>\n");
-
+    fprintf(f, "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"%s\" guid=\"%s\"\n  description=\"", MODEL_NAME, tok);
+    put_escaped(f, MODEL_DESCRIPTION);
+    fprintf(f, "\"\n  version=\"%s\" generationTool=\"deasim gen_model_description\"\n"
+               "  variableNamingConvention=\"structured\" numberOfEventIndicators=\"%d\">\n",
+            MODEL_VERSION, MODEL_NEVENT_INDICATORS);
+    fmi2_capabilities(f, "ModelExchange");
+    fmi2_capabilities(f, "CoSimulation");
     fprintf(f, "  <UnitDefinitions>\n");
-    for (size_t u = 0; u < N_UNITS; ++u) {
+    for (size_t u = 0; u < NUNITS; ++u) {
         fprintf(f, "    <Unit name=\"%s\">\n", UNITS[u].name);
         put_base_unit(f, &UNITS[u]);
         fprintf(f, "    </Unit>\n");
     }
-    fprintf(f, "  </UnitDefinitions>\n");
-
-    fprintf(f, "  <TypeDefinitions>\n");
-    for (size_t u = 0; u < N_UNITS; ++u) {
+    fprintf(f, "  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    for (size_t u = 0; u < NUNITS; ++u) {
         char tname[64];
         type_for_unit(UNITS[u].name, tname, sizeof tname);
-        fprintf(f, "    <SimpleType name=\"%s\">\n      <Real unit=\"%s\"/>\n    </SimpleType>\n", tname,
-                UNITS[u].name);
+        fprintf(f, "    <SimpleType name=\"%s\">\n      <Real unit=\"%s\"/>\n    </SimpleType>\n", tname, UNITS[u].name);
     }
-    fprintf(f, "  </TypeDefinitions>\n");
-
-    fprintf(f, "  <LogCategories>\n"
-               "    <Category name=\"logEvents\" description=\"Solver restarts and other events\"/>\n"
-               "    <Category name=\"logStatusWarning\" description=\"Breakdown field, lost film tension, "
-               "inputs outside the domain\"/>\n"
-               "    <Category name=\"logStatusDiscard\" description=\"Steps refused or failed "
-               "(the FMU stays at the step's start)\"/>\n"
-               "    <Category name=\"logStatusError\" description=\"Refused calls and parameters\"/>\n"
-               "    <Category name=\"logAll\" description=\"Everything\"/>\n"
-               "  </LogCategories>\n");
+    fprintf(f, "  </TypeDefinitions>\n  <LogCategories>\n");
+    for (size_t k = 0; k < NLOGS; ++k)
+        fprintf(f, "    <Category name=\"%s\" description=\"%s\"/>\n", LOGS[k].name, LOGS[k].description);
+    fprintf(f, "  </LogCategories>\n");
     fprintf(f, "  <DefaultExperiment startTime=\"%g\" stopTime=\"%g\" tolerance=\"%g\" stepSize=\"%g\"/>\n",
-            DEA_DEFAULT_START, DEA_DEFAULT_STOP, DEA_DEFAULT_TOLERANCE, DEA_DEFAULT_STEP);
-
+            MODEL_DEFAULT_START, MODEL_DEFAULT_STOP, MODEL_DEFAULT_TOLERANCE, MODEL_DEFAULT_STEP);
     fprintf(f, "  <ModelVariables>\n");
-    for (size_t i = 0; i < DEA_NVARS; ++i) {
-        const VarInfo *v = &DEA_VAR_TABLE[i];
-        char caus[16], variab[16];
-        lower(VAR_TEXTS[i].causality, caus, sizeof caus);
-        lower(VAR_TEXTS[i].variability, variab, sizeof variab);
-        fprintf(f, "    <!-- index %zu -->\n    <ScalarVariable name=\"%s\" valueReference=\"%u\" "
-                   "causality=\"%s\" variability=\"%s\"\n      description=\"",
-                i + 1, v->name, v->vr, caus, variab);
+    for (size_t i = 0; i < NVARS; ++i) {
+        const VarInfo *v = &VARS[i];
+        fprintf(f, "    <!-- index %zu -->\n    <ScalarVariable name=\"%s\" valueReference=\"%u\" causality=\"%s\" "
+                   "variability=\"%s\"%s\n      description=\"",
+                i + 1, v->name, v->vr, causality(v), variability(v),
+                v->causality == VC_LOCAL ? " initial=\"calculated\"" : "");
         put_escaped(f, v->description);
         fputs("\">\n", f);
-        const int has_start = v->causality != VC_OUTPUT;
+        const int has_start = v->causality == VC_INPUT || v->causality == VC_PARAMETER;
         if (v->type == VT_REAL) {
             char tname[64];
             type_for_unit(v->unit, tname, sizeof tname);
             fprintf(f, "      <Real declaredType=\"%s\" unit=\"%s\"", tname, v->unit);
             if (has_start) fprintf(f, " start=\"%.17g\"", v->start);
+            if (is_derivative(v))
+                for (size_t j = 0; j < NVARS; ++j)
+                    if (VARS[j].vr == v->der) fprintf(f, " derivative=\"%zu\"", j + 1);
             fputs("/>\n", f);
         } else if (v->type == VT_INTEGER) {
             if (has_start) fprintf(f, "      <Integer start=\"%d\"/>\n", (int)v->start);
@@ -173,28 +234,167 @@ int main(int argc, char **argv)
         }
         fputs("    </ScalarVariable>\n", f);
     }
-    fprintf(f, "  </ModelVariables>\n");
+    fprintf(f, "  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    for (size_t i = 0; i < NVARS; ++i)
+        if (is_unknown_output(&VARS[i])) {
+            fprintf(f, "      <Unknown index=\"%zu\"", i + 1);
+            fmi2_dependencies(f, VARS[i].dep);
+            fputs("/>\n", f);
+        }
+    fprintf(f, "    </Outputs>\n    <Derivatives>\n");
+    for (size_t i = 0; i < NVARS; ++i)
+        if (is_derivative(&VARS[i])) {
+            fprintf(f, "      <Unknown index=\"%zu\"", i + 1);
+            fmi2_dependencies(f, VARS[i].dep);
+            fputs("/>\n", f);
+        }
+    /* at initialisation the unknowns depend on the inputs and on parameters:
+     * no dependencies attribute means "on all knowns" */
+    fprintf(f, "    </Derivatives>\n    <InitialUnknowns>\n");
+    for (size_t i = 0; i < NVARS; ++i)
+        if (is_unknown_output(&VARS[i]) || is_state(&VARS[i]) || is_derivative(&VARS[i]))
+            fprintf(f, "      <Unknown index=\"%zu\"/>\n", i + 1);
+    fprintf(f, "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    return 0;
+}
 
-    const unsigned dep_bits[4] = {DEP_V_B, DEP_X, DEP_V, DEP_A};
-    const size_t dep_index[4] = {index_of(VR_V_B), index_of(VR_X), index_of(VR_V), index_of(VR_A)};
-    fprintf(f, "  <ModelStructure>\n    <Outputs>\n");
-    for (size_t i = 0; i < DEA_NVARS; ++i) {
-        const VarInfo *v = &DEA_VAR_TABLE[i];
-        if (v->causality != VC_OUTPUT) continue;
-        fprintf(f, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
-        int first = 1;
-        for (int k = 0; k < 4; ++k)
-            if (v->dep & dep_bits[k]) {
-                fprintf(f, first ? "%zu" : " %zu", dep_index[k]);
-                first = 0;
-            }
+/* ---- FMI 3.0 ------------------------------------------------------------------------ */
+
+#define TIME_VR 0u /* the independent variable of FMI 3 */
+
+static void fmi3_capabilities(FILE *f, const char *kind)
+{
+    fprintf(f, "  <%s modelIdentifier=\"%s\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+               "    canGetAndSetFMUState=\"%s\" canSerializeFMUState=\"%s\" providesDirectionalDerivatives=\"%s\"\n"
+               "    providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\"",
+            kind, MODEL_IDENTIFIER, INST_CAN_GET_SET_STATE ? "true" : "false", INST_CAN_SERIALIZE_STATE ? "true" : "false",
+            INST_PROVIDES_DIRECTIONAL_DERIVATIVES ? "true" : "false");
+    if (strcmp(kind, "CoSimulation") == 0)
+        fprintf(f, "\n    canHandleVariableCommunicationStepSize=\"%s\" maxOutputDerivativeOrder=\"0\"\n"
+                   "    providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"%s\"\n"
+                   "    canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\"/>\n",
+                INST_CAN_HANDLE_VARIABLE_STEP ? "true" : "false", INST_CAN_RETURN_EARLY ? "true" : "false");
+    else
+        fprintf(f, "\n    needsCompletedIntegratorStep=\"%s\" providesEvaluateDiscreteStates=\"false\"/>\n",
+                INST_NEEDS_COMPLETED_INTEGRATOR_STEP ? "true" : "false");
+}
+
+static void fmi3_dependencies(FILE *f, unsigned dep)
+{
+    fputs(" dependencies=\"", f);
+    int n = 0;
+    for (unsigned b = 0; b < 32; ++b)
+        if (dep & (1u << b)) {
+            const VarInfo *d = dependency(b);
+            if (!d) continue;
+            fprintf(f, n ? " %u" : "%u", d->vr);
+            ++n;
+        }
+    fputs("\" dependenciesKind=\"", f);
+    for (int k = 0; k < n; ++k) fputs(k ? " dependent" : "dependent", f);
+    fputs("\"", f);
+}
+
+static int write_fmi3(FILE *f, const char *tok)
+{
+    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    fprintf(f, "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"%s\" instantiationToken=\"%s\"\n  description=\"",
+            MODEL_NAME, tok);
+    put_escaped(f, MODEL_DESCRIPTION);
+    fprintf(f, "\"\n  version=\"%s\" generationTool=\"deasim gen_model_description\"\n"
+               "  variableNamingConvention=\"structured\">\n",
+            MODEL_VERSION);
+    fmi3_capabilities(f, "ModelExchange");
+    fmi3_capabilities(f, "CoSimulation");
+    fprintf(f, "  <UnitDefinitions>\n");
+    for (size_t u = 0; u < NUNITS; ++u) {
+        fprintf(f, "    <Unit name=\"%s\">\n", UNITS[u].name);
+        put_base_unit(f, &UNITS[u]);
+        fprintf(f, "    </Unit>\n");
+    }
+    fprintf(f, "  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    for (size_t u = 0; u < NUNITS; ++u) {
+        char tname[64];
+        type_for_unit(UNITS[u].name, tname, sizeof tname);
+        fprintf(f, "    <Float64Type name=\"%s\" unit=\"%s\"/>\n", tname, UNITS[u].name);
+    }
+    fprintf(f, "  </TypeDefinitions>\n  <LogCategories>\n");
+    for (size_t k = 0; k < NLOGS; ++k)
+        fprintf(f, "    <Category name=\"%s\" description=\"%s\"/>\n", LOGS[k].name, LOGS[k].description);
+    fprintf(f, "  </LogCategories>\n");
+    fprintf(f, "  <DefaultExperiment startTime=\"%g\" stopTime=\"%g\" tolerance=\"%g\" stepSize=\"%g\"/>\n",
+            MODEL_DEFAULT_START, MODEL_DEFAULT_STOP, MODEL_DEFAULT_TOLERANCE, MODEL_DEFAULT_STEP);
+    fprintf(f, "  <ModelVariables>\n");
+    fprintf(f, "    <Float64 name=\"time\" valueReference=\"%u\" causality=\"independent\" variability=\"continuous\""
+               " declaredType=\"Type_s\" description=\"Simulation time\"/>\n",
+            TIME_VR);
+    for (size_t i = 0; i < NVARS; ++i) {
+        const VarInfo *v = &VARS[i];
+        const char *element = v->type == VT_REAL ? "Float64" : v->type == VT_INTEGER ? "Int32" : "Boolean";
+        fprintf(f, "    <%s name=\"%s\" valueReference=\"%u\" causality=\"%s\" variability=\"%s\"", element, v->name,
+                v->vr, causality(v), variability(v));
+        if (v->causality == VC_LOCAL || v->causality == VC_OUTPUT) fputs(" initial=\"calculated\"", f);
+        if (v->type == VT_REAL) {
+            char tname[64];
+            type_for_unit(v->unit, tname, sizeof tname);
+            fprintf(f, " declaredType=\"%s\"", tname);
+        }
+        const int has_start = v->causality == VC_INPUT || v->causality == VC_PARAMETER;
+        if (has_start) {
+            if (v->type == VT_REAL) fprintf(f, " start=\"%.17g\"", v->start);
+            else if (v->type == VT_INTEGER) fprintf(f, " start=\"%d\"", (int)v->start);
+            else fprintf(f, " start=\"%s\"", v->start != 0.0 ? "true" : "false");
+        }
+        if (is_derivative(v)) fprintf(f, " derivative=\"%u\"", v->der);
+        fputs("\n      description=\"", f);
+        put_escaped(f, v->description);
         fputs("\"/>\n", f);
     }
-    /* at initialisation an output depends on the inputs and on parameters:
-     * no dependencies attribute means "on all knowns" */
-    fprintf(f, "    </Outputs>\n    <InitialUnknowns>\n");
-    for (size_t i = 0; i < DEA_NVARS; ++i)
-        if (DEA_VAR_TABLE[i].causality == VC_OUTPUT) fprintf(f, "      <Unknown index=\"%zu\"/>\n", i + 1);
-    fprintf(f, "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
-    return fclose(f) == 0 ? 0 : 1;
+    fprintf(f, "  </ModelVariables>\n  <ModelStructure>\n");
+    for (size_t i = 0; i < NVARS; ++i)
+        if (is_unknown_output(&VARS[i])) {
+            fprintf(f, "    <Output valueReference=\"%u\"", VARS[i].vr);
+            fmi3_dependencies(f, VARS[i].dep);
+            fputs("/>\n", f);
+        }
+    for (size_t i = 0; i < NVARS; ++i)
+        if (is_derivative(&VARS[i])) {
+            fprintf(f, "    <ContinuousStateDerivative valueReference=\"%u\"", VARS[i].vr);
+            fmi3_dependencies(f, VARS[i].dep);
+            fputs("/>\n", f);
+        }
+    for (size_t i = 0; i < NVARS; ++i)
+        if (is_unknown_output(&VARS[i]) || is_state(&VARS[i]) || is_derivative(&VARS[i]))
+            fprintf(f, "    <InitialUnknown valueReference=\"%u\"/>\n", VARS[i].vr);
+    fprintf(f, "  </ModelStructure>\n</fmiModelDescription>\n");
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 3 || (strcmp(argv[1], "token") && strcmp(argv[1], "fmi2") && strcmp(argv[1], "fmi3"))) {
+        fprintf(stderr, "usage: %s token|fmi2|fmi3 OUTPUT\n", argv[0]);
+        return 2;
+    }
+    for (size_t i = 1; i < NVARS; ++i)
+        if (VARS[i].vr <= VARS[i - 1].vr || VARS[i].vr == TIME_VR) {
+            fprintf(stderr, "the variable table: value references must increase from 1 (%s)\n", VARS[i].name);
+            return 1;
+        }
+    char tok[40];
+    token(tok);
+    FILE *f = fopen(argv[2], "w");
+    if (!f) {
+        perror(argv[2]);
+        return 1;
+    }
+    int rc;
+    if (strcmp(argv[1], "token") == 0) {
+        fprintf(f, "/* generated by gen_model_description from the variable table and the state layout */\n"
+                   "#include \"instance.h\"\nconst char INST_TOKEN[] = \"%s\";\n", tok);
+        rc = 0;
+    } else {
+        rc = strcmp(argv[1], "fmi2") == 0 ? write_fmi2(f, tok) : write_fmi3(f, tok);
+    }
+    return fclose(f) == 0 ? rc : 1;
 }

@@ -2,7 +2,7 @@
  * against the sanitized FMU (ctest in build-asan): 10,000 instantiate /
  * initialise / step / free cycles (LeakSanitizer reports any leak at exit),
  * NULL pointers and zero-length arrays, bad values, state serialization and
- * two instances in two threads.  Usage: fmi_stress FMU_BINARY.so GUID */
+ * two instances in two threads.  Usage: fmi_stress FMU_BINARY.so GUID (- for the built one) */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
 #include <math.h>
@@ -12,6 +12,10 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+
+/* the token of the FMU this program was built with (generated), used when
+ * the GUID argument is "-" */
+extern const char INST_TOKEN[];
 
 static int failures = 0;
 #define EXPECT(cond)                                                            \
@@ -126,7 +130,7 @@ int main(int argc, char **argv)
     SYM(Serialize, "fmi2SerializeFMUstate");
     SYM(DeSerialize, "fmi2DeSerializeFMUstate");
     SYM(GetRealStatus, "fmi2GetRealStatus");
-    f.guid = argv[2];
+    f.guid = strcmp(argv[2], "-") == 0 ? INST_TOKEN : argv[2];
     EXPECT(f.Instantiate && f.DeSerialize && f.GetRealStatus);
 
     /* 10,000 life cycles: nothing may leak */

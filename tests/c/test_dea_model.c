@@ -3,6 +3,7 @@
 
 #include "check.h"
 #include "dea_model.h"
+#include "var_table.h"
 
 static DeaParams defaults(void)
 {
@@ -15,8 +16,6 @@ static DeaParams defaults(void)
     p.prony.c1 = 0.397, p.prony.nu1 = 1.333, p.prony.c2 = 0.381, p.prony.nu2 = 0.0754;
     p.frame.enabled = 1, p.frame.r_c = 0.0489, p.frame.r_r = 0.06, p.frame.r_s0 = 0.0821;
     p.frame.K1 = 0.0172, p.frame.K2 = 0.0025, p.frame.K3 = 0.331, p.frame.m_s = 0.01;
-    p.solver.max_steps = 1000, p.solver.max_order = 5, p.solver.max_err_test_fails = 7;
-    p.solver.max_conv_fails = 10;
     return p;
 }
 
@@ -36,18 +35,18 @@ int main(void)
     char msg[512];
     CHECK(dea_model_build(&p, &m, msg, sizeof msg) == 0);
 
-    /* refused parameters name themselves, their value and the allowed range */
+    /* one parameter's range is the variable table's (var_range_check), what
+     * holds only together is the model's; both name value and allowed range */
+    char rmsg[256];
+    CHECK(var_range_check(RANGE_POSITIVE, "film.x_ref", -1.0, rmsg, sizeof rmsg) != 0 &&
+          strstr(rmsg, "film.x_ref = -1 is out of range: allowed range is (0, inf)"));
+    CHECK(var_range_check(RANGE_AT_LEAST_ONE, "film.lambda_p", 0.9, rmsg, sizeof rmsg) != 0 &&
+          strstr(rmsg, "film.lambda_p = 0.9 is out of range: allowed range is [1, inf)"));
+    CHECK(var_range_check(RANGE_POSITIVE, "prony.nu1", 0.0, rmsg, sizeof rmsg) != 0 && strstr(rmsg, "prony.nu1 = 0"));
+    CHECK(var_range_check(RANGE_FRACTION, "prony.c2", -0.1, rmsg, sizeof rmsg) != 0 && strstr(rmsg, "prony.c2 = -0.1"));
     DeaParams b = p;
-    b.film.x_ref = -1.0;
-    CHECK(refused(b, "film.x_ref = -1 is out of range: allowed range is (0, inf)"));
     b = p, b.prony.c1 = 0.7;
     CHECK(refused(b, "prony.c1 + prony.c2"));
-    b = p, b.prony.c2 = -0.1;
-    CHECK(refused(b, "prony.c2 = -0.1"));
-    b = p, b.film.lambda_p = 0.9;
-    CHECK(refused(b, "film.lambda_p = 0.9 is out of range: allowed range is [1, inf)"));
-    b = p, b.prony.nu1 = 0.0;
-    CHECK(refused(b, "prony.nu1 = 0"));
     b = p, b.ogden.mu1 = -1.0;
     CHECK(refused(b, "ogden.mu1 * ogden.alpha1"));
     b = p, b.frame.r_s0 = 0.2;

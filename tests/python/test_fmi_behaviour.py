@@ -215,7 +215,10 @@ def test_model_exchange_and_unprovided_functions_return_error_with_a_message(raw
     assert raw.call("fmi2EnterEventMode") == ERROR
     assert raw.call("fmi2SetTime", ctypes.c_double(1.0)) == ERROR
     assert raw.call("fmi2CancelStep") == ERROR
-    assert raw.call("fmi2GetDirectionalDerivative", None, ctypes.c_size_t(0), None, ctypes.c_size_t(0), None, None) == ERROR
+    # a directional derivative of something that is not an output of Co-Simulation
+    unknown, known = (ctypes.c_uint * 1)(raw.vr["x"]), (ctypes.c_uint * 1)(raw.vr["V_B"])
+    seed, sens = (ctypes.c_double * 1)(1.0), (ctypes.c_double * 1)()
+    assert raw.call("fmi2GetDirectionalDerivative", unknown, ctypes.c_size_t(1), known, ctypes.c_size_t(1), seed, sens) == ERROR
     msgs = raw.messages(ERROR)
     assert any("Co-Simulation only" in m for m in msgs) and any("nothing to cancel" in m for m in msgs)
     assert raw.step(0.0, 0.1) == OK  # and the instance is unharmed
@@ -225,7 +228,7 @@ def test_wrong_guid_or_type_gives_no_instance(fmu_path):
     f = RawFMU(fmu_path, instantiate=False)
     assert not f.instantiate(guid="{00000000-0000-0000-0000-000000000000}")
     assert any("does not match" in m for m in f.messages())
-    assert not f.instantiate(kind=0)
+    assert not f.instantiate(kind=2)
     assert any("Co-Simulation" in m for m in f.messages())
 
 

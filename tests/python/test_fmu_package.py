@@ -94,7 +94,8 @@ def test_only_fmi2_symbols_are_exported(binary):
 def test_variables_units_and_defaults_follow_the_contract(fmu_path):
     md = read_model_description(str(fmu_path))
     assert md.fmiVersion == "2.0" and md.variableNamingConvention == "structured"
-    assert md.coSimulation.modelIdentifier == "ConstantForceDEA" and md.modelExchange is None
+    # one binary, both interfaces (the contract since the interfaces issue)
+    assert md.coSimulation.modelIdentifier == md.modelExchange.modelIdentifier == "ConstantForceDEA"
     by_name = {v.name: v for v in md.modelVariables}
     units = {u.name for u in md.unitDefinitions}
     for name, unit in CONTRACT_INPUTS.items():
@@ -132,11 +133,16 @@ def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_roo
     variables = xml_root.find("ModelVariables").findall("ScalarVariable")
     name_of = {i + 1: v.get("name") for i, v in enumerate(variables)}
     outputs = [v.get("name") for v in variables if v.get("causality") == "output"]
+    inputs = {v.get("name") for v in variables if v.get("causality") == "input"}
     deps = {}
     for u in xml_root.find("ModelStructure/Outputs"):
-        deps[name_of[int(u.get("index"))]] = {name_of[int(i)] for i in u.get("dependencies", "").split()}
+        # the inputs an output depends on (Model Exchange adds the states, checked in test_interfaces.py)
+        deps[name_of[int(u.get("index"))]] = {name_of[int(i)] for i in u.get("dependencies", "").split()} & inputs
     assert list(deps) == outputs
-    expected = {"F_s": {"x", "a"}, "F_a": {"x", "a"}, "F_ve": {"x"}, "F_em": {"x"}, "F_f": {"x"}, "q": set(),
+    # q: in Co-Simulation the charge does not jump with x; in Model Exchange the
+    # state is the charge deficit from k C(x) V_ref, so at a fixed state q moves
+    # with x: the one ModelStructure of both interfaces declares the dependency
+    expected = {"F_s": {"x", "a"}, "F_a": {"x", "a"}, "F_ve": {"x"}, "F_em": {"x"}, "F_f": {"x"}, "q": {"x"},
                 "i_B": {"V_B", "x"}, "V_DE": {"x"}, "C_DE": {"x"}, "lambda": {"x"}, "E_field": {"x"},
                 "E_B": set(), "W_em": set(), "P_B": {"V_B", "x"}}
     for name, want in expected.items():
@@ -144,4 +150,4 @@ def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_roo
     for name in ("F_a", "F_f", "F_ve", "F_em", "F_s"):
         assert "V_B" not in deps[name]
     initial = [name_of[int(u.get("index"))] for u in xml_root.find("ModelStructure/InitialUnknowns")]
-    assert initial == outputs
+    assert [n for n in initial if n in outputs] == outputs

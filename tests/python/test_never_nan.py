@@ -156,7 +156,7 @@ def test_a_step_that_ends_at_the_stroke_end_is_refused():
     ({"frame.enabled": False, "ogden.alpha1": 1e9}, {"x": 0.02}, "ogden.mu1 lambda^ogden.alpha1 of eq. 13"),
     ({"frame.enabled": False, "film.z_ref": 1e-300}, {"x": 0.02}, "input x = 0.02 m is out of range"),
     ({"film.z_ref": 1e300}, {"x": 0.02}, "out of range"),
-    ({"g": 1e308, "frame.m_s": 1e10}, {"x": 0.02}, "= inf is not finite at x = 0.02 m"),
+    ({"g": 1e308, "frame.m_s": 1e10}, {"x": 0.02}, "= inf is not finite at V_B = 0 V, x = 0.02 m"),
 ])
 def test_overflow_is_refused_at_initialisation_with_the_allowed_range(params, inputs, fragment):
     f = RawFMU(FMU)

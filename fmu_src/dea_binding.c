@@ -1,0 +1,230 @@
+/* The ConstantForceDEA FMU's model hooks (model_api.h): the inputs define a
+ * platform trajectory x + v tau + a tau^2 / 2 from the instant they are set,
+ * with V_B held; the physics is dea_model.c. */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model_api.h"
+
+static DeaTrajectory trajectory(const ModelTrajectory *tr)
+{
+    return (DeaTrajectory){tr->t0, tr->in.x, tr->in.v, tr->in.a, tr->in.V_B};
+}
+
+int model_build(const ModelParams *p, Model *m, char *msg, size_t len) { return dea_model_build(p, m, msg, len); }
+
+ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
+{
+    const DeaTrajectory d = trajectory(tr);
+    return (ModelInputs){tr->in.V_B, dea_trajectory_position(&d, t), dea_trajectory_velocity(&d, t), tr->in.a};
+}
+
+/* Whether two values are the same up to rounding: within CONTINUATION_ULPS
+ * units in the last place of the magnitude they are computed from (a master
+ * that interpolates a constant between table rows, or evaluates its profile
+ * with another formula, lands a few ulps away). */
+#define CONTINUATION_ULPS 16.0
+static double rounding(double magnitude) { return CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
+
+int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
+{
+    /* x and v must be the trajectory's at t, a and V_B its own, each up to
+     * rounding and, for x and v, up to what the platform moves in one tick of
+     * the FMU's clock (the trajectory runs on the clock, a master's profile on
+     * its own times) */
+    const DeaTrajectory p = trajectory(tr);
+    const double tau = t - p.t0;
+    const double x_now = dea_trajectory_position(&p, t), v_now = dea_trajectory_velocity(&p, t);
+    const double x_mag = fmax(fabs(x_now), fabs(p.x0) + fabs(p.v0 * tau) + fabs(0.5 * p.a0 * tau * tau));
+    const double v_mag = fmax(fabs(v_now), fabs(p.v0) + fabs(p.a0 * tau));
+    return fabs(given->x - x_now) <= rounding(x_mag) + fabs(v_now) * tick &&
+           fabs(given->v - v_now) <= rounding(v_mag) + fabs(p.a0) * tick &&
+           fabs(given->a - p.a0) <= rounding(fmax(fabs(given->a), fabs(p.a0))) &&
+           fabs(given->V_B - p.V_B) <= rounding(fmax(fabs(given->V_B), fabs(p.V_B)));
+}
+
+/* |V_B| within the limit at positions up to x_max. */
+static int voltage_usable(const Model *m, double V_B, double x_max, char *msg, size_t len)
+{
+    const double limit = dea_voltage_limit(m, x_max);
+    if (fabs(V_B) <= limit) return 0;
+    snprintf(msg, len,
+             "input V_B = %s V is out of range: allowed range is [-%s, %s] V at x up to %s m (beyond it "
+             "the Maxwell force of eq. 7, the power V_B^2 / R_E or V_B^2 / R_L or the stored energy C V_B^2 / 2 "
+             "exceeds 2^1000)",
+             TXT_NUM(V_B), TXT_BOUND(limit), TXT_BOUND(limit), TXT_NUM(x_max));
+    return -1;
+}
+
+int model_input_starts_trajectory(unsigned vr) { return vr != VR_V_B; }
+
+void model_inputs_as_set(ModelInputs *at, const ModelInputs *set)
+{
+    at->V_B = set->V_B;
+    at->v = set->v;
+}
+
+int model_check_reference(const Model *m, const ModelReference *ref, char *msg, size_t len)
+{
+    if (!isfinite(ref->V_B))
+        return snprintf(msg, len, "the voltage its charge refers to, %g V, is not finite", ref->V_B), -1;
+    return dea_position_check(m, ref->x, "the position its charge refers to", msg, len);
+}
+
+void model_hold_state(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                      const double *y, ModelOutputPartials *d)
+{
+    /* the charge is held, not the deficit: u = q - k C(x) V_ref moves with x
+     * by -dq/dx|_u, so every output gains d/du times that */
+    (void)m, (void)tr, (void)t, (void)ref, (void)y;
+    const double du_dx = -d->by_input[IN_X].q;
+    const double *per_u = (const double *)&d->by_state[ST_U];
+    double *per_x = (double *)&d->by_input[IN_X];
+    for (size_t i = 0; i < sizeof(DeaOutputs) / sizeof(double); ++i) per_x[i] += per_u[i] * du_dx;
+}
+
+int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t len)
+{
+    if (!isfinite(in->V_B)) return snprintf(msg, len, "input V_B = %g V is not finite", in->V_B), -1;
+    if (!isfinite(in->v)) return snprintf(msg, len, "input v = %g m/s is not finite", in->v), -1;
+    if (!isfinite(in->a)) return snprintf(msg, len, "input a = %g m/s2 is not finite", in->a), -1;
+    if (dea_position_check(m, in->x, "input x", msg, len) != 0) return -1;
+    return voltage_usable(m, in->V_B, in->x, msg, len);
+}
+
+int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len)
+{
+    const DeaTrajectory d = trajectory(tr);
+    double x_min, x_max;
+    dea_trajectory_range(&d, t_from, t_to, &x_min, &x_max);
+    if (dea_position_check(m, x_min, "x (smallest position within the step)", msg, len) != 0) return -1;
+    if (dea_position_check(m, x_max, "x (largest position within the step)", msg, len) != 0) return -1;
+    return voltage_usable(m, tr->in.V_B, x_max, msg, len);
+}
+
+void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_NSTATES], ModelReference *ref)
+{
+    dea_initial_state(m, in, y);
+    *ref = (DeaChargeRef){in->x, in->V_B};
+}
+
+ModelReference model_reference_at(const ModelInputs *in) { return (DeaChargeRef){in->x, in->V_B}; }
+
+void model_reference_follow(ModelReference *ref, const ModelInputs *now) { ref->x = now->x; }
+
+void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)
+{
+    dea_rebase_charge(m, y, from, to);
+}
+
+void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *ydot)
+{
+    const DeaTrajectory d = trajectory(tr);
+    dea_rhs_states(m, &d, t, y, ydot);
+}
+
+void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *J)
+{
+    /* the solved block of dea_jacobian: the charge deficit and the two
+     * histories do not couple */
+    const DeaTrajectory d = trajectory(tr);
+    const double C = film_capacitance(&m->geom, dea_trajectory_position(&d, t));
+    (void)y;
+    for (int i = 0; i < DEA_NODE * DEA_NODE; ++i) J[i] = 0.0;
+    J[ST_U * DEA_NODE + ST_U] = film_charge_rate_dq(&m->circ, C);
+    J[ST_H1 * DEA_NODE + ST_H1] = -m->prony.nu[0];
+    J[ST_H2 * DEA_NODE + ST_H2] = -m->prony.nu[1];
+}
+
+void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *rates)
+{
+    const DeaTrajectory d = trajectory(tr);
+    dea_energy_rates(m, &d, t, y, rates);
+}
+
+void model_roots(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *g)
+{
+    const DeaTrajectory d = trajectory(tr);
+    const DeaPoint p = dea_point_on(&d, t);
+    double yy[DEA_NSTATES] = {0};
+    for (int i = 0; i < DEA_NODE; ++i) yy[i] = y[i];
+    dea_roots(m, &p, yy, g);
+}
+
+const char *model_root_name(int i)
+{
+    return i == 0 ? "the film force F_f crosses 0 (the membrane loses or regains tension)"
+                  : "the electric field crosses film.E_breakdown";
+}
+
+/* The point at t with the voltage the state refers to. */
+static DeaPoint point(const ModelTrajectory *tr, double t, const ModelReference *ref)
+{
+    const DeaTrajectory d = trajectory(tr);
+    DeaPoint p = dea_point_on(&d, t);
+    p.V_ref = ref->V_B;
+    return p;
+}
+
+void model_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                 double *ydot)
+{
+    const DeaPoint p = point(tr, t, ref);
+    dea_rates(m, &p, y, ydot);
+}
+
+void model_rates_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                          const double *y, double J[MODEL_NSTATES][MODEL_NSTATES],
+                          double Jin[MODEL_NSTATES][MODEL_NINPUTS])
+{
+    const DeaPoint p = point(tr, t, ref);
+    dea_rates_partials(m, &p, y, J, Jin);
+}
+
+void model_outputs(const Model *m, const ModelTrajectory *tr, double t, const ModelInputs *now_inputs,
+                   const ModelReference *ref, const double *y, ModelOutputs *out)
+{
+    const DeaTrajectory d = trajectory(tr);
+    const double V_B = now_inputs ? now_inputs->V_B : tr->in.V_B;
+    dea_outputs(m, dea_trajectory_position(&d, t), tr->in.a, V_B, y, ref, out);
+}
+
+void model_outputs_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                            const double *y, ModelOutputPartials *d)
+{
+    const DeaPoint p = point(tr, t, ref);
+    dea_outputs_partials(m, &p, y, d);
+}
+
+void model_scales(const Model *m, const ModelInputs *in, const double *y, double *scale)
+{
+    dea_state_scales(m, in, y, scale);
+}
+
+int model_warnings(const Model *m, const ModelOutputs *o, unsigned *flags, double t,
+                   void (*warn)(void *ctx, const char *text), void *ctx)
+{
+    enum { OVER_BREAKDOWN = 1u, TENSION_LOST = 2u };
+    char text[320];
+    int issued = 0;
+    const int over = fabs(o->E_field) > m->E_breakdown;
+    if (over && !(*flags & OVER_BREAKDOWN)) {
+        snprintf(text, sizeof text, "t = %.9g s: electric field %.6g V/m exceeds film.E_breakdown = %.6g V/m", t,
+                 fabs(o->E_field), m->E_breakdown);
+        warn(ctx, text);
+        ++issued;
+    }
+    const int lost = o->F_f <= 0.0;
+    if (lost && !(*flags & TENSION_LOST)) {
+        snprintf(text, sizeof text,
+                 "t = %.9g s: film force F_f = %.6g N <= 0: the membrane has lost tension and would wrinkle; the "
+                 "model no longer holds",
+                 t, o->F_f);
+        warn(ctx, text);
+        ++issued;
+    }
+    *flags = (over ? OVER_BREAKDOWN : 0u) | (lost ? TENSION_LOST : 0u);
+    return issued;
+}

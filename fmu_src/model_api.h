@@ -1,0 +1,104 @@
+/* What a model provides to the instance core (instance.c): one FMU binary
+ * is the core, its FMI shims and one binding.  The binding's header
+ * (MODEL_BINDING, chosen by the build) defines the types ModelParams,
+ * ModelInputs, ModelOutputs, Model, ModelReference and ModelOutputPartials,
+ * the sizes MODEL_NSTATES (continuous states), MODEL_NSOLVED (of which
+ * CVODE solves the first ones in Co-Simulation; the rest are quadratures),
+ * MODEL_NINPUTS, MODEL_NROOTS, MODEL_NEVENT_INDICATORS, the variable table
+ * MODEL_VARIABLES(X) and the units MODEL_UNITS(U).
+ *
+ * The inputs set at an instant t0 define a trajectory: the binding says how
+ * they evolve from there (a position imposed as x + v tau + a tau^2 / 2, or
+ * inputs simply held), whether new inputs continue a trajectory, and where
+ * the model's domain ends.  The solver state refers to a ModelReference
+ * (for the actuator, the configuration the charge deficit is measured from),
+ * which the binding re-expresses when the inputs jump. */
+#ifndef MODEL_API_H
+#define MODEL_API_H
+
+#include <stddef.h>
+
+#include MODEL_BINDING
+
+/* The inputs as set at the instant t0 (on the FMU's clock). */
+typedef struct {
+    double t0;
+    ModelInputs in;
+} ModelTrajectory;
+
+/* Solver settings of the instance, set like parameters (group SOLVER). */
+typedef struct {
+    int max_steps, max_order, max_err_test_fails, max_conv_fails;
+    double h_max;
+} SolverParams;
+
+/* Solver counters, read like outputs (group COUNTER). */
+typedef struct {
+    int steps, rhs_evals, jac_evals, restarts;
+} SolverCounters;
+
+/* The model from its parameters (each already in its range): 0, or -1
+ * with a message naming what does not hold together. */
+int model_build(const ModelParams *p, Model *m, char *msg, size_t len);
+/* The inputs at t on a trajectory (held ones unchanged). */
+ModelInputs model_inputs_at(const ModelTrajectory *tr, double t);
+/* Whether inputs given at t continue the trajectory up to rounding (tick:
+ * the resolution of the FMU's clock there). */
+int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick);
+/* Whether setting this input starts a new trajectory (the position, its
+ * velocity and acceleration) or takes effect on the current one (a held
+ * input, the voltage). */
+int model_input_starts_trajectory(unsigned vr);
+/* The inputs at a point of a trajectory with the held ones and the
+ * velocity as they are set now (what the outputs and checks see). */
+void model_inputs_as_set(ModelInputs *at, const ModelInputs *set);
+/* The inputs usable at an instant: 0, or -1 with a message. */
+int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t len);
+/* The trajectory inside the domain over [t_from, t_to]: 0, or -1. */
+int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len);
+/* The initial state at the inputs, and what it refers to. */
+void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_NSTATES], ModelReference *ref);
+/* What a state at these inputs refers to; and the state re-expressed from
+ * one reference to another (the physical state kept). */
+ModelReference model_reference_at(const ModelInputs *in);
+/* The reference of a Model Exchange state, which follows the trajectory
+ * between events: updated to the inputs now, keeping what only an event
+ * changes (the actuator: x follows, V_ref stays). */
+void model_reference_follow(ModelReference *ref, const ModelInputs *now);
+void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to);
+/* Co-Simulation along a trajectory: the rates of the solved states, their
+ * Jacobian (row-major), the quadratures' rates and the root functions. */
+void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *ydot);
+void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *J);
+void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *rates);
+void model_roots(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *g);
+/* What a state refers to lies in the domain (a restored state): 0, or -1. */
+int model_check_reference(const Model *m, const ModelReference *ref, char *msg, size_t len);
+/* Any interface, at the instant t of a trajectory, the state y referring
+ * to ref (in Model Exchange: the states the environment set):  the rates of
+ * all states, their partials (J: d ydot / d y, Jin: d ydot / d input, the
+ * inputs as in the table), the outputs (V_B, if now_inputs is not NULL,
+ * as set there), and the outputs' partials. */
+void model_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                 double *ydot);
+void model_rates_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                          const double *y, double J[MODEL_NSTATES][MODEL_NSTATES],
+                          double Jin[MODEL_NSTATES][MODEL_NINPUTS]);
+void model_outputs(const Model *m, const ModelTrajectory *tr, double t, const ModelInputs *now_inputs,
+                   const ModelReference *ref, const double *y, ModelOutputs *out);
+void model_outputs_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                            const double *y, ModelOutputPartials *d);
+/* Co-Simulation's partials hold the solver's state, not the Model Exchange
+ * state: re-expresses d (computed at fixed ME states) for the inputs. */
+void model_hold_state(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                      const double *y, ModelOutputPartials *d);
+/* A natural magnitude of each state, for absolute tolerances and nominals. */
+void model_scales(const Model *m, const ModelInputs *in, const double *y, double *scale);
+/* Warnings once per crossing: flags holds what was crossed; warn(ctx, text)
+ * is called for each new crossing at time t.  Returns the number issued. */
+int model_warnings(const Model *m, const ModelOutputs *o, unsigned *flags, double t,
+                   void (*warn)(void *ctx, const char *text), void *ctx);
+/* What the root function i means, for the message of an early return. */
+const char *model_root_name(int i);
+
+#endif

@@ -1,0 +1,63 @@
+/* The solver driver behind a small interface: a problem of n_solved
+ * states that CVODE solves implicitly (BDF, dense direct linear solver, the
+ * problem's analytic Jacobian) and n_quad quadratures whose rates do not
+ * feed back, integrated alongside by Gauss-Legendre quadrature over each
+ * internal step on CVODE's interpolating polynomial; optionally n_roots root
+ * functions, so that an advance can stop where one crosses zero.  One
+ * SUNContext per driver, so that every instance is independent and nothing
+ * is global.  Builds against SUNDIALS 6 and 7. */
+#ifndef SOLVER_H
+#define SOLVER_H
+
+#include <stddef.h>
+
+#define SOLVER_MAX_STATES 16
+#define SOLVER_MAX_ROOTS 8
+
+typedef struct {
+    int n_solved, n_quad, n_roots;
+    /* d y_solved / dt; nonzero if the rates are not finite (CVODE retries) */
+    int (*rhs)(double t, const double *y, double *ydot, void *user);
+    /* d ydot_i / d y_j of the solved states, row-major n_solved x n_solved */
+    void (*jacobian)(double t, const double *y, double *J, void *user);
+    /* the quadratures' rates from the solved states */
+    void (*quad_rates)(double t, const double *y, double *rates, void *user);
+    /* root functions of the solved states */
+    void (*roots)(double t, const double *y, double *g, void *user);
+    void *user;
+} SolverProblem;
+
+typedef struct {
+    int max_steps, max_order, max_err_test_fails, max_conv_fails;
+    double h_max; /* 0 = unlimited */
+} SolverLimits;
+
+typedef struct {
+    long steps, rhs_evals, jac_evals, restarts;
+} SolverStats;
+
+typedef struct Solver Solver;
+
+/* Creates the solver of a problem (copied); NULL with msg on failure. */
+Solver *solver_create(const SolverProblem *problem, char *msg, size_t msg_len);
+void solver_free(Solver *s);
+/* The user data the callbacks receive, replaced (the instance moves). */
+void solver_set_user(Solver *s, void *user);
+/* (Re)starts the integration at t from y (solved states, then
+ * quadratures): the history is discarded, as it must be at a
+ * discontinuity.  Absolute tolerances are rtol * scale per state; with
+ * use_roots the root functions are watched until the next restart. */
+int solver_restart(Solver *s, double t, const double *y, const double *scale, double rtol,
+                   const SolverLimits *lim, int use_roots, char *msg, size_t msg_len);
+/* Integrates from where the solver is to exactly t_end (never beyond): y
+ * holds the state there on entry (its quadratures are carried on from it)
+ * and receives the state at the end.  Stops earlier, at *t_reached, when a
+ * watched root function crosses zero (*root set to its index).  Returns 0,
+ * or -1 with msg (the solver's own reason); on failure y is not to be used. */
+int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *root, char *msg, size_t msg_len);
+/* Counters since creation or the last solver_clear_stats; restarts counts
+ * every (re)initialisation. */
+SolverStats solver_stats(const Solver *s);
+void solver_clear_stats(Solver *s);
+
+#endif
