@@ -28,6 +28,15 @@ ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
 #define CONTINUATION_ULPS 16.0
 static double rounding(double magnitude) { return CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
 
+int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now)
+{
+    /* a V_B other than V_ref is exact (it drives the deficit through
+     * (V_B - V_ref) / R_E) but makes the deficit as large as the charge
+     * itself: an event re-expresses it, so that the current keeps the
+     * solver's relative accuracy */
+    return fabs(now->V_B - ref->V_B) > rounding(fmax(fabs(now->V_B), fabs(ref->V_B)));
+}
+
 int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
 {
     /* x and v must be the trajectory's at t, a and V_B its own, each up to
@@ -113,6 +122,7 @@ void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_N
 ModelReference model_reference_at(const ModelInputs *in) { return (DeaChargeRef){in->x, in->V_B}; }
 
 void model_reference_follow(ModelReference *ref, const ModelInputs *now) { ref->x = now->x; }
+
 
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)
 {

@@ -979,8 +979,11 @@ InstStatus inst_enter_continuous(Instance *c)
 
 InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, int *terminate)
 {
-    *enter_event_mode = 0;
+    const ModelInputs now = model_inputs_at(&c->s.traj, c->s.time);
+    *enter_event_mode = model_reference_needs_event(&c->s.ref, &now);
     *terminate = 0;
+    if (*enter_event_mode) LOG_EVENT(c, "t = %s s: a step event, to re-express the state after an input jump",
+                                     TXT_NUM(c->s.time));
     c->s.outputs_dirty = 1;
     if (update_outputs(c, "completed integrator step") != INST_OK) return INST_OK;
     return check_warnings(c, c->s.time);

@@ -65,6 +65,10 @@ ModelReference model_reference_at(const ModelInputs *in);
  * between events: updated to the inputs now, keeping what only an event
  * changes (the actuator: x follows, V_ref stays). */
 void model_reference_follow(ModelReference *ref, const ModelInputs *now);
+/* Whether a Model Exchange state should be re-expressed at an event because
+ * a held input moved away from what it refers to in continuous time (the
+ * source voltage): the FMU then asks for a step event. */
+int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now);
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to);
 /* Co-Simulation along a trajectory: the rates of the solved states, their
  * Jacobian (row-major), the quadratures' rates and the root functions. */
