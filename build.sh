@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ./build.sh          install what is missing, build build/ConstantForceDEA.fmu
+# ./build.sh          install what is missing, build every FMU and the wheel build/dist/deasim-*.whl
 # ./build.sh demo     ... then run the seed's work cycle and write figures to out/demo/
 # ./build.sh test     ... then run every test (C unit tests, FMU tests, harness tests)
 # ./build.sh bench    ... then print the benchmarks
@@ -39,7 +39,7 @@ want=$(cat python/pyproject.toml | sha256sum | cut -d' ' -f1)
 if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
     say "setting up the Python venv at .venv/"
     [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV" >"$LOGS/venv.log" 2>&1 || fail_with_log "python3 -m venv" "$LOGS/venv.log"
-    { "$VENV/bin/python" -m pip install --upgrade pip && "$VENV/bin/python" -m pip install -e "python[test]"; } \
+    { "$VENV/bin/python" -m pip install --upgrade pip && "$VENV/bin/python" -m pip install -e "python[test,sweep]"; } \
         >"$LOGS/pip.log" 2>&1 || fail_with_log "pip install" "$LOGS/pip.log"
     echo "$want" >"$stamp"
 fi
@@ -60,6 +60,22 @@ before=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
 configure_and_build build
 after=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
 [ "$before" = "$after" ] || say "built build/ConstantForceDEA.fmu"
+
+# -- the Python package: the FMUs as its data, and the wheel ---------------------
+# install -C leaves an unchanged file (and its time) alone, so nothing below
+# runs again when nothing changed
+DATA=python/deasim/data
+for f in build/*.fmu build/bench_dostep; do install -C -m "$([ -x "$f" ] && echo 755 || echo 644)" "$f" "$DATA/"; done
+VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' python/pyproject.toml)
+WHEEL=build/dist/deasim-$VERSION-py3-none-linux_x86_64.whl
+if [ ! -f "$WHEEL" ] || [ -n "$(find python -type f -newer "$WHEEL" ! -path '*/__pycache__/*' ! -path '*.egg-info/*' ! -path 'python/build/*' -print -quit)" ]; then
+    rm -rf build/dist python/build
+    "$PY" -m pip wheel --no-deps -w build/dist ./python >"$LOGS/wheel.log" 2>&1 \
+        || fail_with_log "building the wheel" "$LOGS/wheel.log"
+    rm -rf python/build
+    [ -f "$WHEEL" ] || fail_with_log "the wheel is not named $WHEEL" "$LOGS/wheel.log"
+    say "built $WHEEL"
+fi
 
 case "${1:-build}" in
 build) ;;

@@ -2,7 +2,7 @@
 actuator) through fmpy, with motion and voltage profiles as data."""
 
 from deasim.actuator import Actuator, FMUError, Result
-from deasim.paths import default_fmu_path, default_parameters_path
+from deasim.resources import default_fmu_path, default_parameters_path
 from deasim.profiles import MotionProfile, VoltageProfile
 
 __all__ = [

@@ -2,58 +2,27 @@
 
 from __future__ import annotations
 
-import ctypes
 import difflib
 import json
 import math
-import shutil
-import weakref
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Iterator, Mapping, Sequence
+from typing import Any, Iterable, Iterator, Mapping
 
 import numpy as np
-from fmpy import calloc, extract, free, read_model_description
-from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
+from fmpy import read_model_description
 
-from deasim.paths import default_fmu_path
+from deasim.fmu import CoSimInstance, FMUError, Variable, variables_of
 from deasim.profiles import MotionProfile, VoltageProfile, communication_grid, evaluation_times
+from deasim.resources import POSITION_MODEL, fmu_path
 
 INPUTS = ("V_B", "x", "v", "a")
-STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+INTERFACES = ("cs", "me")
 
 ParamSource = Mapping[str, Any] | str | Path | None
 
-
-class FMUError(RuntimeError):
-    """The FMU refused a call; `messages` holds what it logged about it."""
-
-    def __init__(self, function: str, status: int, messages: Sequence[str]) -> None:
-        self.function = function
-        self.status = status
-        self.messages = list(messages)
-        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
-        detail = "; ".join(self.messages) if self.messages else "no message"
-        super().__init__(f"{function} returned {label}: {detail}")
-
-
-@dataclass(frozen=True)
-class Variable:
-    name: str
-    vr: int
-    type: str  # "Real", "Integer" or "Boolean"
-    causality: str
-    unit: str
-    start: Any
-    description: str
+__all__ = ["Actuator", "FMUError", "Result", "Variable", "load_parameters"]
 
 
 @dataclass
@@ -101,10 +70,15 @@ def load_parameters(source: ParamSource) -> dict[str, Any]:
 
 
 class Actuator:
-    """One instance of the FMU, reusable across runs (fmi2Reset between them).
+    """One instance of the position-driven FMU, reusable across runs (reset
+    between them).
 
     Parameters are named as in the FMU contract: ``Actuator(params="p.json",
-    **{"frame.enabled": False})``.
+    **{"frame.enabled": False})``. `fmi` (2 or 3) picks the packaged FMU of
+    that FMI version (an explicit `fmu` file says its own); `interface` is
+    "cs" (Co-Simulation: the FMU's CVODE, stepped here) or "me" (Model
+    Exchange: fmpy's CVODE integrates the FMU's derivatives, the inputs set
+    at the same communication points; see deasim.model_exchange).
     """
 
     def __init__(
@@ -113,38 +87,34 @@ class Actuator:
         params: ParamSource = None,
         tolerance: float = 1e-8,
         instance_name: str = "dea",
+        fmi: int | None = None,
+        interface: str = "cs",
         **overrides: Any,
     ) -> None:
-        self.fmu_path = Path(fmu) if fmu else default_fmu_path()
-        if not self.fmu_path.exists():
-            raise FileNotFoundError(f"{self.fmu_path} does not exist: run ./build.sh first")
+        if interface not in INTERFACES:
+            raise ValueError(f"interface = {interface!r}: expected one of {', '.join(INTERFACES)}")
+        self.fmu_path = fmu_path(fmu, POSITION_MODEL, fmi)
+        self.interface = interface
         self.tolerance = tolerance
-        self.model_description = read_model_description(str(self.fmu_path))
-        self.variables: dict[str, Variable] = {}
-        for v in self.model_description.modelVariables:
-            unit = v.unit or (v.declaredType.unit if v.declaredType is not None else "") or ""
-            self.variables[v.name] = Variable(v.name, v.valueReference, v.type, v.causality, unit,
-                                              v.start, v.description or "")
+        self._instance: CoSimInstance | None = None
+        if interface == "cs":
+            self._instance = CoSimInstance(self.fmu_path, instance_name)
+            self.model_description = self._instance.model_description
+            self.variables = self._instance.variables
+        else:
+            self.model_description = read_model_description(str(self.fmu_path))
+            if self.model_description.modelExchange is None:
+                raise ValueError(f"{self.fmu_path} has no Model Exchange interface")
+            self.variables = variables_of(self.model_description)
+        self.fmi_version = int(self.model_description.fmiVersion.split(".")[0])
         self.outputs = tuple(n for n, v in self.variables.items() if v.causality == "output" and v.type == "Real")
         self.counters = tuple(n for n, v in self.variables.items() if v.causality == "output" and v.type == "Integer")
         self.params: dict[str, Any] = {}
         self.set_params(load_parameters(params))
         self.set_params(overrides)
-
-        self._unzipdir = extract(str(self.fmu_path))
-        self._cleanup = weakref.finalize(self, shutil.rmtree, self._unzipdir, True)
-        self.messages: list[tuple[int, str, str]] = []
-        self._callbacks = fmi2CallbackFunctions()
-        self._logger = fmi2CallbackLoggerTYPE(self._log)
-        self._callbacks.logger = self._logger
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        self._slave = FMU2Slave(guid=self.model_description.guid, unzipDirectory=self._unzipdir,
-                                modelIdentifier=self.model_description.coSimulation.modelIdentifier,
-                                instanceName=instance_name)
-        self._slave.instantiate(callbacks=self._callbacks, loggingOn=False)
         self._used = False
         self.runs = 0
+        self._last_warnings: list[str] = []
 
     # -- parameters ----------------------------------------------------------
 
@@ -186,20 +156,14 @@ class Actuator:
 
     # -- running -------------------------------------------------------------
 
-    def _log(self, env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
-        self.messages.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
-
-    def _call(self, function: str, *args: Any) -> int:
-        """Calls an fmi2 function; raises FMUError (with the FMU's log) above Warning."""
-        mark = len(self.messages)
-        try:
-            return getattr(self._slave, function)(*args)
-        except FMICallException as exc:
-            msgs = [m for s, _, m in self.messages[mark:] if s >= 2] or [m for _, _, m in self.messages[mark:]]
-            raise FMUError(function, exc.status, msgs) from None
+    @property
+    def messages(self) -> list[tuple[int, str, str]]:
+        """What the FMU logged in this instance: (status, category, message)."""
+        return self._instance.messages if self._instance is not None else []
 
     def warnings(self) -> list[str]:
-        return [m for s, _, m in self.messages if s == 1]
+        """The warnings the FMU logged in the last run."""
+        return list(self._last_warnings)
 
     def run(
         self,
@@ -224,71 +188,92 @@ class Actuator:
         else:
             grid = np.asarray(grid, dtype=float)
             dt = float(np.min(np.diff(grid)))
-        eval_t = evaluation_times(grid, breaks, dt)
         out_names = tuple(outputs) if outputs is not None else self.outputs
         for n in out_names:
             if n not in self.variables or self.variables[n].causality != "output":
                 raise ValueError(f"unknown output {n!r}; outputs are {', '.join(self.outputs)}")
+        tol = tolerance or self.tolerance
+        eval_t = evaluation_times(grid, breaks, dt)
+        if self.interface == "me":
+            table = self._run_model_exchange(motion, voltage, grid, eval_t, out_names, tol)
+        else:
+            table = self._run_co_simulation(motion, voltage, grid, eval_t, out_names, tol, progress)
+        self.runs += 1
+        names = ("time",) + INPUTS + out_names
+        data = np.rec.fromarrays(table.T, names=list(names))
+        units = {"time": "s"} | {n: self.variables[n].unit for n in INPUTS + out_names}
+        return Result(np.asarray(data), units, {"tolerance": tol, "params": dict(self.params),
+                                                 "warnings": self.warnings(), "fmi": self.fmi_version,
+                                                 "interface": self.interface})
 
-        self.messages.clear()
+    def _run_co_simulation(self, motion: MotionProfile, voltage: VoltageProfile, grid: np.ndarray,
+                           eval_t: np.ndarray, out_names: tuple[str, ...], tol: float, progress: bool) -> np.ndarray:
+        inst = self._instance
+        assert inst is not None
+        inst.messages.clear()
         if self._used:
-            self._call("reset")
+            inst.reset()
         self._used = True
-        self._call("setupExperiment", tolerance or self.tolerance, float(grid[0]))
-        self._apply_params()
-        self._call("enterInitializationMode")
         # before t0 the platform rests at the profile's start and the source
         # gives its initial level: the first step then applies state(t0), so a
         # jump or a voltage switch at t0 is a real step
         x, v, a = motion.x_start, 0.0, 0.0
-        in_vr = (ctypes.c_uint * 4)(*(self.variables[n].vr for n in INPUTS))
-        in_val = (ctypes.c_double * 4)(voltage.initial, x, v, a)
-        self._call("fmi2SetReal", self._slave.component, in_vr, 4, in_val)
-        self._call("exitInitializationMode")
-
-        n_out = len(out_names)
-        out_vr = (ctypes.c_uint * n_out)(*(self.variables[n].vr for n in out_names))
-        out_val = (ctypes.c_double * n_out)()
-        names = ("time",) + INPUTS + out_names
-        table = np.empty((len(grid), len(names)))
-        self._call("fmi2GetReal", self._slave.component, out_vr, n_out, out_val)
+        inst.initialize(tol, float(grid[0]), self.params, dict(zip(INPUTS, (voltage.initial, x, v, a))))
+        set_inputs = inst.reals_setter(INPUTS)
+        get_outputs = inst.reals_getter(out_names)
+        table = np.empty((len(grid), 5 + len(out_names)))
         table[0, :5] = (grid[0], voltage.initial, x, v, a)
-        table[0, 5:] = out_val
+        table[0, 5:] = get_outputs()
 
-        steps = range(len(grid) - 1)
         bar = None
         if progress:
             from tqdm import tqdm
 
             bar = tqdm(total=len(grid) - 1, unit="step", leave=False, mininterval=0.5, disable=None)
-        component = self._slave.component
-        do_step = self._slave.fmi2DoStep
+        do_step = inst.do_step
         try:
-            for k in steps:
+            for k in range(len(grid) - 1):
                 t, h = float(grid[k]), float(grid[k + 1] - grid[k])
                 x, v, a = motion.state(float(eval_t[k]))
                 V = voltage.value(float(eval_t[k]))
-                in_val[0], in_val[1], in_val[2], in_val[3] = V, x, v, a
-                self._call("fmi2SetReal", component, in_vr, 4, in_val)
-                try:
-                    do_step(component, t, h, 1)
-                except FMICallException as exc:
-                    msgs = [m for s, _, m in self.messages if s >= 2]
-                    raise FMUError("fmi2DoStep", exc.status, msgs[-3:]) from None
-                self._call("fmi2GetReal", component, out_vr, n_out, out_val)
-                t1 = float(grid[k + 1])
-                table[k + 1, :5] = (t1, V, x + h * (v + 0.5 * a * h), v + a * h, a)
-                table[k + 1, 5:] = out_val
+                set_inputs((V, x, v, a))
+                do_step(t, h)
+                table[k + 1, :5] = (float(grid[k + 1]), V, x + h * (v + 0.5 * a * h), v + a * h, a)
+                table[k + 1, 5:] = get_outputs()
                 if bar is not None and k % 200 == 0:
                     bar.update(min(200, len(grid) - 1 - bar.n))
         finally:
             if bar is not None:
                 bar.close()
-        self.runs += 1
-        data = np.rec.fromarrays(table.T, names=list(names))
-        units = {"time": "s"} | {n: self.variables[n].unit for n in INPUTS + out_names}
-        return Result(np.asarray(data), units, {"tolerance": tolerance or self.tolerance,
-                                                 "params": dict(self.params), "warnings": self.warnings()})
+            self._last_warnings = [m for s, _, m in inst.messages if s == 1]
+        return table
+
+    def _run_model_exchange(self, motion: MotionProfile, voltage: VoltageProfile, grid: np.ndarray,
+                            eval_t: np.ndarray, out_names: tuple[str, ...], tol: float) -> np.ndarray:
+        """The ME interface under deasim's ME master (fmpy's CVODE): the inputs
+        set at each communication point as a Co-Simulation run sets them, an
+        event where a profile has a breakpoint."""
+        from deasim.model_exchange import InputPoint, run_model_exchange
+
+        breaks = set(motion.breakpoints() + voltage.breakpoints())
+
+        def inputs_at(k: int) -> InputPoint:
+            te = float(eval_t[k])
+            return InputPoint((voltage.value(te), *motion.state(te)), event=te in breaks)
+
+        outputs, self._last_warnings = run_model_exchange(
+            self.fmu_path, self.params, tol, grid, INPUTS, (voltage.initial, motion.x_start, 0.0, 0.0), inputs_at,
+            out_names)
+        table = np.empty((len(grid), 5 + len(out_names)))
+        # the input columns exactly as a Co-Simulation run reports them
+        table[0, :5] = (grid[0], voltage.initial, motion.x_start, 0.0, 0.0)
+        for k in range(len(grid) - 1):
+            h = float(grid[k + 1] - grid[k])
+            x, v, a = motion.state(float(eval_t[k]))
+            table[k + 1, :5] = (float(grid[k + 1]), voltage.value(float(eval_t[k])), x + h * (v + 0.5 * a * h),
+                                v + a * h, a)
+        table[:, 5:] = outputs
+        return table
 
     def input_table(self, motion: MotionProfile, voltage: VoltageProfile | None = None, dt: float = 0.01,
                     t_end: float | None = None) -> np.ndarray:
@@ -316,27 +301,17 @@ class Actuator:
         return np.array(rows, dtype=[("time", float)] + [(n, float) for n in INPUTS])
 
     def solver_stats(self) -> dict[str, int]:
-        """CVODE's counters (steps, RHS and Jacobian evaluations, restarts) of the last run."""
-        values = self._call("getInteger", [self.variables[n].vr for n in self.counters])
+        """CVODE's counters (steps, RHS and Jacobian evaluations, restarts) of
+        the last run (Co-Simulation; on Model Exchange the solver is fmpy's)."""
+        if self._instance is None:
+            return {}
+        values = self._instance.get_integers(self.counters)
         return {n.split(".", 1)[1]: int(v) for n, v in zip(self.counters, values)}
 
-    def _apply_params(self) -> None:
-        by_type: dict[str, tuple[list[int], list[Any]]] = {"Real": ([], []), "Integer": ([], []), "Boolean": ([], [])}
-        for name, value in self.params.items():
-            var = self.variables[name]
-            by_type[var.type][0].append(var.vr)
-            by_type[var.type][1].append(value)
-        for typ, (vrs, vals) in by_type.items():
-            if vrs:
-                self._call(f"set{typ}", vrs, vals)
-
     def close(self) -> None:
-        if getattr(self, "_slave", None) is not None:
-            try:
-                self._slave.freeInstance()
-            finally:
-                self._slave = None
-                self._cleanup()
+        if self._instance is not None:
+            self._instance.free()
+            self._instance = None
 
     def __enter__(self) -> "Actuator":
         return self

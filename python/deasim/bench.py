@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from deasim.actuator import Actuator
-from deasim.paths import REPO_ROOT, default_fmu_path
+from deasim.resources import data_dir, default_fmu_path, default_parameters
 from deasim.scenarios import work_cycle_profiles
 
 
@@ -32,15 +32,23 @@ def machine() -> str:
 
 
 def c_driver(repeats: int) -> str:
-    """Runs the C driver (built by CMake as build/bench_dostep)."""
-    exe = REPO_ROOT / "build" / "bench_dostep"
-    so = REPO_ROOT / "build" / "fmu" / "binaries" / "linux64" / "ConstantForceDEA.so"
-    if not exe.exists() or not so.exists():
-        return f"(C driver not built: {exe}; run ./build.sh)"
-    from fmpy import read_model_description
+    """Runs the C driver (built by CMake, shipped beside the FMUs as
+    deasim/data/bench_dostep) on the binary of the packaged FMU."""
+    import shutil
 
-    guid = read_model_description(str(default_fmu_path())).guid
-    out = subprocess.run([str(exe), str(so), guid, str(repeats)], capture_output=True, text=True, timeout=600)
+    from fmpy import extract, read_model_description
+
+    exe = data_dir() / "bench_dostep"
+    if not exe.exists():
+        return f"(C driver not found at {exe}: ./build.sh builds it into the package data)"
+    fmu = default_fmu_path()
+    unzipped = extract(str(fmu))
+    try:
+        so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA.so"
+        guid = read_model_description(str(fmu)).guid
+        out = subprocess.run([str(exe), str(so), guid, str(repeats)], capture_output=True, text=True, timeout=600)
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
     return out.stdout + out.stderr
 
 
@@ -83,13 +91,10 @@ def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
 def twin_versus_fmu(dt: float, repeats: int) -> tuple[float, float, float]:
     """Wall time of the scipy twin and of the FMU (deasim loop) on the same
     work cycle and grid, and their worst disagreement (fraction of range)."""
-    import json
-
     from deasim.profiles import communication_grid
-    from deasim.reference import REFERENCE_DIR
     from deasim.twin import Twin
 
-    params = json.loads((REFERENCE_DIR / "parameters.json").read_text())["values"]
+    params = default_parameters()
     motion, volts, _ = work_cycle_profiles()
     grid = communication_grid(0.0, motion.end_time, dt, motion.breakpoints() + volts.breakpoints())
     t_twin, t_fmu = [], []

@@ -46,7 +46,8 @@ def make_actuator(args: argparse.Namespace) -> Actuator:
     for p in getattr(args, "param", None) or []:
         k, v = parse_param(p)
         params[k] = v
-    return Actuator(getattr(args, "fmu", None), params=params)
+    return Actuator(getattr(args, "fmu", None), params=params, fmi=getattr(args, "fmi", None),
+                    interface=getattr(args, "interface", "cs"))
 
 
 def format_summary(summary: dict[str, Any], indent: int = 2) -> str:
@@ -294,7 +295,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="deasim", description="Constant-force DEA simulations through the ConstantForceDEA FMU")
-    p.add_argument("--fmu", help="path of ConstantForceDEA.fmu (default: build/ConstantForceDEA.fmu or $DEASIM_FMU)")
+    p.add_argument("--fmu", help="path of a ConstantForceDEA FMU (default: $DEASIM_FMU, else the one the package carries)")
+    p.add_argument("--fmi", type=int, choices=(2, 3), default=None,
+                   help="FMI version of the packaged FMU for run, demo and paper (default 2; a --fmu file has its own)")
+    p.add_argument("--interface", choices=("cs", "me"), default="cs",
+                   help="run, demo and paper on Co-Simulation (the FMU's CVODE) or Model Exchange (fmpy's CVODE)")
     sub = p.add_subparsers(dest="command", required=True)
 
     def common(sp: argparse.ArgumentParser) -> None:
@@ -318,7 +323,7 @@ def build_parser() -> argparse.ArgumentParser:
     common(pa)
     pa.set_defaults(func=cmd_paper)
 
-    ref = sub.add_parser("reference", help="compare the scenarios with tests/reference/*.csv (--update rewrites them)")
+    ref = sub.add_parser("reference", help="compare the scenarios with the committed references (deasim/data/reference/*.csv) (--update rewrites them)")
     ref.add_argument("names", nargs="*", help="scenarios (default: all)")
     ref.add_argument("--update", action="store_true", help="regenerate the reference CSVs on purpose")
     ref.set_defaults(func=cmd_reference)

@@ -2,7 +2,7 @@
 cross-check folder.
 
 `python -m deasim reference` reruns every scenario at the defaults and
-compares each output of each run with tests/reference/NAME.csv, within
+compares each output of each run with the committed reference deasim/data/reference/NAME.csv, within
 REL_TOL of that signal's range; `--update` rewrites the files on purpose
 (never the tests)."""
 
@@ -17,10 +17,10 @@ from typing import Iterable
 import numpy as np
 
 from deasim.actuator import Actuator
-from deasim.paths import REPO_ROOT, default_fmu_path
+from deasim.resources import default_fmu_path, reference_dir
 from deasim.scenarios import SCENARIOS, ScenarioOutput, work_cycle_profiles
 
-REFERENCE_DIR = REPO_ROOT / "tests" / "reference"
+REFERENCE_DIR = reference_dir()
 ROWS_PER_RUN = 200
 REL_TOL = 1e-6  # of each signal's range within its run: well above the solver noise
 TOLERANCE = 1e-10  # solver tolerance of the reference runs: close to the exact solution

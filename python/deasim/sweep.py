@@ -41,7 +41,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 from deasim.actuator import Actuator, FMUError, load_parameters
-from deasim.paths import default_fmu_path
+from deasim.resources import default_fmu_path
 from deasim.scenarios import SCENARIOS, ScenarioOutput
 
 DERIVED: dict[str, Callable[[ScenarioOutput], float]] = {

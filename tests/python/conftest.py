@@ -11,7 +11,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from fmi_driver import RawFMU  # noqa: E402
 
-from deasim.paths import default_fmu_path  # noqa: E402
+from deasim.resources import default_fmu_path  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -10,9 +10,10 @@ import math
 from pathlib import Path
 
 import numpy as np
+from deasim.resources import default_parameters
 
 EPS0 = 8.8541878128e-12
-PARAMS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+PARAMS = default_parameters()
 
 
 def p(name: str, overrides: dict | None = None) -> float:

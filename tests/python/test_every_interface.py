@@ -21,7 +21,7 @@ from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
-from deasim.paths import default_fmu_path
+from deasim.resources import default_fmu_path
 from fmi_interfaces import DISCARD, ERROR, INTERFACES, OK, WARNING, Driver
 
 FMU = default_fmu_path()

@@ -157,7 +157,7 @@ def test_get_and_set_state_reproduce_the_continued_run_bit_for_bit(raw):
 
 
 def raw_path(f: RawFMU):
-    from deasim.paths import default_fmu_path
+    from deasim.resources import default_fmu_path
 
     return default_fmu_path()
 

@@ -14,11 +14,12 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
+from deasim.resources import default_parameters
 
 CONTRACT_INPUTS = {"V_B": "V", "x": "m", "v": "m/s", "a": "m/s2"}
 CONTRACT_OUTPUTS = {"F_a": "N", "F_f": "N", "F_ve": "N", "F_em": "N", "F_s": "N", "q": "C", "V_DE": "V",
                     "i_B": "A", "C_DE": "F", "lambda": "1", "E_field": "V/m"}
-PARAMETERS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+PARAMETERS = default_parameters()
 PARAM_UNITS = {"film.x_ref": "m", "film.y_ref": "m", "film.z_ref": "m", "film.lambda_p": "1", "film.eps_r": "1",
                "film.m_eq": "kg", "film.E_breakdown": "V/m", "elec.R_E": "Ohm", "elec.R_L": "Ohm",
                "ogden.mu1": "Pa", "ogden.mu2": "Pa", "ogden.alpha1": "1", "ogden.alpha2": "1",

@@ -13,10 +13,11 @@ from fmpy.util import read_csv
 
 from deasim import Actuator, FMUError, MotionProfile, VoltageProfile
 from deasim.cli import main as cli_main
+from deasim.resources import default_parameters_path
 from deasim.reference import REFERENCE_DIR, check_all, read_reference, write_crosscheck
 from deasim.scenarios import MM, SCENARIOS, band_over, work_cycle_profiles
 
-PARAMS = REFERENCE_DIR / "parameters.json"
+PARAMS = default_parameters_path()
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from deasim.paths import default_fmu_path
+from deasim.resources import default_fmu_path
 from fmi_driver import DISCARD, OK, WARNING, RawFMU
 
 NAMES = ["F_a", "F_f", "q", "i_B", "F_ve", "E_B", "W_em"]

@@ -22,8 +22,9 @@ from fmpy.validation import validate_fmu
 from deasim import Actuator, MotionProfile, VoltageProfile
 from deasim.scenarios import ramp_hold_motion, work_cycle_profiles
 from fmi_interfaces import DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, fmu_for
+from deasim.resources import default_parameters
 
-PARAMS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+PARAMS = default_parameters()
 MM = 1e-3
 
 

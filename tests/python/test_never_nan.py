@@ -19,11 +19,12 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from deasim import MotionProfile, VoltageProfile
-from deasim.paths import default_fmu_path
+from deasim.resources import default_fmu_path
 from deasim.scenarios import work_cycle_profiles
 from fmi_driver import DISCARD, ERROR, OK, WARNING, RawFMU
+from deasim.resources import default_parameters
 
-PARAMS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+PARAMS = default_parameters()
 FMU = default_fmu_path()
 DERANDOMIZE = not os.environ.get("DEASIM_HYPOTHESIS_RANDOM")
 

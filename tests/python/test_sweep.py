@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 from deasim.sweep import Spec, run_dask, run_serial, write_results
+from deasim.resources import default_parameters
 
-DEFAULTS = json.loads((Path(__file__).resolve().parents[1] / "reference" / "parameters.json").read_text())["values"]
+DEFAULTS = default_parameters()
 
 SPEC = {
     "scenario": "thrust",

@@ -10,11 +10,11 @@ import pytest
 
 from deasim import Actuator, MotionProfile, VoltageProfile
 from deasim.profiles import communication_grid
-from deasim.reference import REFERENCE_DIR
+from deasim.resources import default_parameters
 from deasim.scenarios import work_cycle_profiles
 from deasim.twin import Twin
 
-PARAMS = json.loads((REFERENCE_DIR / "parameters.json").read_text())["values"]
+PARAMS = default_parameters()
 
 
 @pytest.mark.parametrize("case", ["work-cycle", "jumps-unrelaxed"])

@@ -1,0 +1,222 @@
+"""One Co-Simulation instance of an FMU, FMI 2.0 or 3.0, addressed by
+variable names: what Actuator and LoadActuator drive.
+
+The step loop of a run calls the FMI functions through fmpy's ctypes
+bindings on preallocated buffers (`reals_setter`, `reals_getter`): one
+SetReal, DoStep and GetReal per communication step, nothing allocated.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import shutil
+import weakref
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi1 import FMICallException
+
+STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+
+
+class FMUError(RuntimeError):
+    """The FMU refused a call; `messages` holds what it logged about it."""
+
+    def __init__(self, function: str, status: int, messages: Sequence[str]) -> None:
+        self.function = function
+        self.status = status
+        self.messages = list(messages)
+        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
+        detail = "; ".join(self.messages) if self.messages else "no message"
+        super().__init__(f"{function} returned {label}: {detail}")
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    vr: int
+    type: str  # "Real", "Integer" or "Boolean" (FMI 3's Float64, Int32, Boolean mapped to these)
+    causality: str
+    unit: str
+    start: Any
+    description: str
+
+
+_TYPE_NAMES = {"Float64": "Real", "Int32": "Integer", "Real": "Real", "Integer": "Integer", "Boolean": "Boolean"}
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What a doStep reported: FMI 3's early return (the time reached) or a full step."""
+
+    early_return: bool = False
+    last_successful_time: float = float("nan")
+
+
+class CoSimInstance:
+    """A Co-Simulation instance of the FMU at `path` (its FMI version read
+    from its model description), reusable across runs (`reset`)."""
+
+    def __init__(self, path: Path, instance_name: str = "dea", early_return_allowed: bool = False) -> None:
+        self.path = path
+        self.model_description = read_model_description(str(path))
+        self.fmi_version = int(self.model_description.fmiVersion.split(".")[0])
+        if self.model_description.coSimulation is None:
+            raise ValueError(f"{path} has no Co-Simulation interface")
+        self.variables: dict[str, Variable] = {}
+        for v in self.model_description.modelVariables:
+            unit = v.unit or (v.declaredType.unit if v.declaredType is not None else "") or ""
+            if v.type in _TYPE_NAMES:
+                self.variables[v.name] = Variable(v.name, v.valueReference, _TYPE_NAMES[v.type], v.causality,
+                                                  unit, v.start, v.description or "")
+        self.messages: list[tuple[int, str, str]] = []
+        self._unzipdir = extract(str(path))
+        self._cleanup = weakref.finalize(self, shutil.rmtree, self._unzipdir, True)
+        ident = self.model_description.coSimulation.modelIdentifier
+        guid = self.model_description.guid if self.fmi_version == 2 else self.model_description.instantiationToken
+        if self.fmi_version == 2:
+            from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+            self._callbacks = fmi2CallbackFunctions()
+            self._logger = fmi2CallbackLoggerTYPE(self._log2)
+            self._callbacks.logger = self._logger
+            self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+            self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            self._fmu = FMU2Slave(guid=guid, unzipDirectory=self._unzipdir, modelIdentifier=ident,
+                                  instanceName=instance_name)
+            self._fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
+            self._set_real, self._get_real = self._fmu.fmi2SetReal, self._fmu.fmi2GetReal
+        else:
+            from fmpy.fmi3 import FMU3Slave
+
+            self._fmu = FMU3Slave(guid=guid, unzipDirectory=self._unzipdir, modelIdentifier=ident,
+                                  instanceName=instance_name)
+            self._fmu.instantiate(loggingOn=False, earlyReturnAllowed=early_return_allowed, logMessage=self._log3)
+            self._set_real, self._get_real = self._fmu.fmi3SetFloat64, self._fmu.fmi3GetFloat64
+        self._dostep_out = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double())
+
+    # -- logging and calls ----------------------------------------------------
+
+    def _log2(self, env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+        self.messages.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
+
+    def _log3(self, env: Any, status: int, category: bytes, message: bytes) -> None:
+        self.messages.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
+
+    def errors_since(self, mark: int) -> list[str]:
+        msgs = self.messages[mark:]
+        return [m for s, _, m in msgs if s >= 2] or [m for _, _, m in msgs]
+
+    def call(self, function: str, *args: Any) -> Any:
+        """Calls a method of fmpy's FMU object; raises FMUError (with the FMU's log) above Warning."""
+        mark = len(self.messages)
+        try:
+            return getattr(self._fmu, function)(*args)
+        except FMICallException as exc:
+            raise FMUError(function, exc.status, self.errors_since(mark)) from None
+
+    # -- the life cycle, version-neutral --------------------------------------
+
+    def reset(self) -> None:
+        self.call("reset")
+
+    def initialize(self, tolerance: float, start_time: float, params: dict[str, Any],
+                   inputs: dict[str, float]) -> None:
+        """Sets up the experiment, the parameters and the initial inputs, and
+        leaves initialization mode."""
+        if self.fmi_version == 2:
+            self.call("setupExperiment", tolerance, start_time)
+            self.set_values(params)
+            self.call("enterInitializationMode")
+        else:
+            self.set_values(params)
+            self.call("enterInitializationMode", tolerance, start_time)
+        self.set_values(inputs)
+        self.call("exitInitializationMode")
+
+    def set_values(self, values: dict[str, Any]) -> None:
+        by_type: dict[str, tuple[list[int], list[Any]]] = {"Real": ([], []), "Integer": ([], []), "Boolean": ([], [])}
+        for name, value in values.items():
+            var = self.variables[name]
+            by_type[var.type][0].append(var.vr)
+            by_type[var.type][1].append(value)
+        setters = {2: {"Real": "setReal", "Integer": "setInteger", "Boolean": "setBoolean"},
+                   3: {"Real": "setFloat64", "Integer": "setInt32", "Boolean": "setBoolean"}}[self.fmi_version]
+        for typ, (vrs, vals) in by_type.items():
+            if vrs:
+                self.call(setters[typ], vrs, vals)
+
+    def get_integers(self, names: Sequence[str]) -> list[int]:
+        vrs = [self.variables[n].vr for n in names]
+        return list(self.call("getInteger" if self.fmi_version == 2 else "getInt32", vrs))
+
+    def reals_setter(self, names: Sequence[str]) -> Callable[[Sequence[float]], None]:
+        """A function that sets these Real inputs to the values given, in order."""
+        n = len(names)
+        vr = (ctypes.c_uint * n)(*(self.variables[k].vr for k in names))
+        val = (ctypes.c_double * n)()
+        component, fn = self._fmu.component, self._set_real
+        args = (component, vr, n, val) if self.fmi_version == 2 else (component, vr, n, val, n)
+        errors = self.errors_since
+        label = "fmi2SetReal" if self.fmi_version == 2 else "fmi3SetFloat64"
+
+        def set_reals(values: Sequence[float]) -> None:
+            val[:] = values
+            mark = len(self.messages)
+            try:
+                fn(*args)
+            except FMICallException as exc:
+                raise FMUError(label, exc.status, errors(mark)) from None
+
+        return set_reals
+
+    def reals_getter(self, names: Sequence[str]) -> Callable[[], Any]:
+        """A function that returns these Real outputs (a ctypes array, reused)."""
+        n = len(names)
+        vr = (ctypes.c_uint * n)(*(self.variables[k].vr for k in names))
+        val = (ctypes.c_double * n)()
+        component, fn = self._fmu.component, self._get_real
+        args = (component, vr, n, val) if self.fmi_version == 2 else (component, vr, n, val, n)
+
+        def get_reals() -> Any:
+            fn(*args)
+            return val
+
+        return get_reals
+
+    def do_step(self, t: float, h: float) -> StepResult:
+        """One communication step; FMUError with the last messages if refused."""
+        mark = len(self.messages)
+        try:
+            if self.fmi_version == 2:
+                self._fmu.fmi2DoStep(self._fmu.component, t, h, 1)
+                return StepResult()
+            ev, term, early, last = self._dostep_out
+            self._fmu.fmi3DoStep(self._fmu.component, t, h, True, ctypes.byref(ev), ctypes.byref(term),
+                                 ctypes.byref(early), ctypes.byref(last))
+            return StepResult(bool(early.value), float(last.value))
+        except FMICallException as exc:
+            raise FMUError("fmi2DoStep" if self.fmi_version == 2 else "fmi3DoStep", exc.status,
+                           self.errors_since(mark)[-3:]) from None
+
+    def free(self) -> None:
+        if getattr(self, "_fmu", None) is not None:
+            try:
+                self._fmu.freeInstance()
+            finally:
+                self._fmu = None
+                self._cleanup()
+
+
+def variables_of(model_description: Any) -> dict[str, Variable]:
+    """The model description's variables by name, FMI 3 types named as FMI 2's."""
+    out: dict[str, Variable] = {}
+    for v in model_description.modelVariables:
+        unit = v.unit or (v.declaredType.unit if v.declaredType is not None else "") or ""
+        if v.type in _TYPE_NAMES:
+            out[v.name] = Variable(v.name, v.valueReference, _TYPE_NAMES[v.type], v.causality, unit, v.start,
+                                   v.description or "")
+    return out
