@@ -47,7 +47,7 @@ endforeach()
 # The physics: one unit per subsystem of the seed and their assembly, pure
 # functions over plain structs, shared by every FMU.
 add_library(dea_physics STATIC
-  fmu_src/film_electrical.c fmu_src/film_qlv.c fmu_src/frame.c fmu_src/dea_model.c
+  fmu_src/film_electrical.c fmu_src/film_qlv.c fmu_src/frame.c fmu_src/dea_model.c fmu_src/load_model.c
   fmu_src/text.c fmu_src/var_table.c)
 target_include_directories(dea_physics PUBLIC fmu_src)
 target_link_libraries(dea_physics PUBLIC m)
@@ -110,6 +110,7 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
 endfunction()
 
 add_fmu(ConstantForceDEA dea_binding.h fmu_src/dea_binding.c)
+add_fmu(ConstantForceDEA_Load load_binding.h fmu_src/load_binding.c)
 
 # C unit tests of each subsystem, run by ctest.
 enable_testing()

@@ -119,7 +119,11 @@ void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_N
     *ref = (DeaChargeRef){in->x, in->V_B};
 }
 
-ModelReference model_reference_at(const ModelInputs *in) { return (DeaChargeRef){in->x, in->V_B}; }
+ModelReference model_reference_at(const ModelReference *current, const ModelInputs *in)
+{
+    (void)current; /* the inputs define all of it */
+    return (DeaChargeRef){in->x, in->V_B};
+}
 
 void model_reference_follow(ModelReference *ref, const ModelInputs *now) { ref->x = now->x; }
 
@@ -129,14 +133,20 @@ void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference 
     dea_rebase_charge(m, y, from, to);
 }
 
-void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *ydot)
+/* On a Co-Simulation step the deficit refers to the trajectory itself
+ * (ref is where the step began, re-expressed by the core). */
+void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                      double *ydot)
 {
+    (void)ref;
     const DeaTrajectory d = trajectory(tr);
     dea_rhs_states(m, &d, t, y, ydot);
 }
 
-void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *J)
+void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                           const double *y, double *J)
 {
+    (void)ref;
     /* the solved block of dea_jacobian: the charge deficit and the two
      * histories do not couple */
     const DeaTrajectory d = trajectory(tr);
@@ -148,19 +158,29 @@ void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, 
     J[ST_H2 * DEA_NODE + ST_H2] = -m->prony.nu[1];
 }
 
-void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *rates)
+void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                            const double *y, double *rates)
 {
+    (void)ref;
     const DeaTrajectory d = trajectory(tr);
     dea_energy_rates(m, &d, t, y, rates);
 }
 
-void model_roots(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *g)
+void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                 double *g)
 {
+    (void)ref;
     const DeaTrajectory d = trajectory(tr);
     const DeaPoint p = dea_point_on(&d, t);
     double yy[DEA_NSTATES] = {0};
     for (int i = 0; i < DEA_NODE; ++i) yy[i] = y[i];
     dea_roots(m, &p, yy, g);
+}
+
+int model_event(const Model *m, const ModelTrajectory *tr, double t, double rtol, double *y, ModelReference *ref)
+{
+    (void)m, (void)tr, (void)t, (void)rtol, (void)y, (void)ref;
+    return 0; /* the position is imposed: the model has no events of its own */
 }
 
 const char *model_root_name(int i)
@@ -216,25 +236,5 @@ void model_scales(const Model *m, const ModelInputs *in, const double *y, double
 int model_warnings(const Model *m, const ModelOutputs *o, unsigned *flags, double t,
                    void (*warn)(void *ctx, const char *text), void *ctx)
 {
-    enum { OVER_BREAKDOWN = 1u, TENSION_LOST = 2u };
-    char text[320];
-    int issued = 0;
-    const int over = fabs(o->E_field) > m->E_breakdown;
-    if (over && !(*flags & OVER_BREAKDOWN)) {
-        snprintf(text, sizeof text, "t = %.9g s: electric field %.6g V/m exceeds film.E_breakdown = %.6g V/m", t,
-                 fabs(o->E_field), m->E_breakdown);
-        warn(ctx, text);
-        ++issued;
-    }
-    const int lost = o->F_f <= 0.0;
-    if (lost && !(*flags & TENSION_LOST)) {
-        snprintf(text, sizeof text,
-                 "t = %.9g s: film force F_f = %.6g N <= 0: the membrane has lost tension and would wrinkle; the "
-                 "model no longer holds",
-                 t, o->F_f);
-        warn(ctx, text);
-        ++issued;
-    }
-    *flags = (over ? OVER_BREAKDOWN : 0u) | (lost ? TENSION_LOST : 0u);
-    return issued;
+    return dea_warnings(m, o, flags, t, warn, ctx);
 }

@@ -566,3 +566,29 @@ void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES]
     g[0] = o.F_f;
     g[1] = fabs(o.E_field) - m->E_breakdown;
 }
+
+int dea_warnings(const DeaModel *m, const DeaOutputs *o, unsigned *flags, double t,
+                   void (*warn)(void *ctx, const char *text), void *ctx)
+{
+    enum { OVER_BREAKDOWN = 1u, TENSION_LOST = 2u };
+    char text[320];
+    int issued = 0;
+    const int over = fabs(o->E_field) > m->E_breakdown;
+    if (over && !(*flags & OVER_BREAKDOWN)) {
+        snprintf(text, sizeof text, "t = %.9g s: electric field %.6g V/m exceeds film.E_breakdown = %.6g V/m", t,
+                 fabs(o->E_field), m->E_breakdown);
+        warn(ctx, text);
+        ++issued;
+    }
+    const int lost = o->F_f <= 0.0;
+    if (lost && !(*flags & TENSION_LOST)) {
+        snprintf(text, sizeof text,
+                 "t = %.9g s: film force F_f = %.6g N <= 0: the membrane has lost tension and would wrinkle; the "
+                 "model no longer holds",
+                 t, o->F_f);
+        warn(ctx, text);
+        ++issued;
+    }
+    *flags = (over ? OVER_BREAKDOWN : 0u) | (lost ? TENSION_LOST : 0u);
+    return issued;
+}

@@ -202,6 +202,13 @@ void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[D
  * |E| - film.E_breakdown (the breakdown field), for an early return. */
 void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double g[2]);
 
+/* The warnings of the contract, once per crossing: the field above
+ * film.E_breakdown, the film force F_f <= 0 (lost tension).  flags holds
+ * what was crossed; warn(ctx, text) is called for each new crossing at t.
+ * Returns the number issued. */
+int dea_warnings(const DeaModel *m, const DeaOutputs *o, unsigned *flags, double t,
+                 void (*warn)(void *ctx, const char *text), void *ctx);
+
 /* A natural magnitude of each state at the inputs, for absolute tolerances. */
 void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA_NSTATES],
                       double scale[DEA_NSTATES]);

@@ -201,29 +201,35 @@ static SolverLimits solver_limits(const SolverParams *p)
 typedef struct StepContext {
     const Model *model;
     ModelTrajectory traj;
+    ModelReference ref; /* what the solver's state refers to */
+    int watch_early;    /* the early-return roots are watched (FMI 3, earlyReturnAllowed) */
 } StepContext;
 
 static int cb_rhs(double t, const double *y, double *ydot, void *user)
 {
     const StepContext *k = user;
-    model_rhs_solved(k->model, &k->traj, t, y, ydot);
+    model_rhs_solved(k->model, &k->traj, t, &k->ref, y, ydot);
     return 0;
 }
 static void cb_jacobian(double t, const double *y, double *J, void *user)
 {
     const StepContext *k = user;
-    model_jacobian_solved(k->model, &k->traj, t, y, J);
+    model_jacobian_solved(k->model, &k->traj, t, &k->ref, y, J);
 }
 static void cb_quadratures(double t, const double *y, double *rates, void *user)
 {
     const StepContext *k = user;
-    model_quadrature_rates(k->model, &k->traj, t, y, rates);
+    model_quadrature_rates(k->model, &k->traj, t, &k->ref, y, rates);
 }
 static void cb_roots(double t, const double *y, double *g, void *user)
 {
     const StepContext *k = user;
-    model_roots(k->model, &k->traj, t, y, g);
+    model_roots(k->model, &k->traj, t, &k->ref, y, g);
+    /* an early-return root not asked for never crosses */
+    if (!k->watch_early)
+        for (int i = MODEL_NEVENT_ROOTS; i < MODEL_NROOTS; ++i) g[i] = 1.0;
 }
+
 
 /* ---- life cycle ------------------------------------------------------------------ */
 
@@ -259,6 +265,7 @@ Instance *inst_new(InstKind kind, const char *name, const char *token, InstLogge
     if (logging_on) c->log_enabled[LOG_EVENTS] = 1;
     set_defaults(&c->s, kind);
     ctx->model = &c->model;
+    ctx->watch_early = c->early_return_allowed;
     const SolverProblem problem = {MODEL_NSOLVED, MODEL_NSTATES - MODEL_NSOLVED, MODEL_NROOTS, cb_rhs,
                                    cb_jacobian,   cb_quadratures,                cb_roots,     ctx};
     c->ctx = ctx;
@@ -358,7 +365,7 @@ static void me_view(const Instance *c, const DynState *s, double y[MODEL_NSTATES
     memcpy(y, s->y, sizeof s->y);
     *ref = s->ref;
     if (s->mode & (MODE_EVENT | MODE_INIT)) {
-        const ModelReference to = model_reference_at(&now);
+        const ModelReference to = model_reference_at(ref, &now);
         model_rebase(&c->model, y, ref, &to);
         *ref = to;
     } else {
@@ -723,6 +730,25 @@ static int continue_last_step(const DynState *s, double clock_start)
     return model_inputs_continue(&s->traj, clock_start, &s->inputs, clock_resolution(clock_start));
 }
 
+/* Whether the solver watches root functions at all: the model's events
+ * always, the early returns when allowed. */
+static int watches_roots(const Instance *c) { return c->early_return_allowed || MODEL_NEVENT_ROOTS > 0; }
+
+/* (Re)starts the solver at t from y, referring to ref. */
+static InstStatus restart_solver(Instance *c, const char *fn, double t, const double *y, const ModelReference *ref,
+                                 const SolverLimits *lim)
+{
+    double scale[MODEL_NSTATES];
+    const ModelInputs at = model_inputs_at(&c->ctx->traj, t);
+    model_scales(&c->model, &at, y, scale);
+    c->ctx->ref = *ref;
+    if (solver_restart(c->solver, t, y, scale, c->s.rtol, lim, watches_roots(c), c->msg, sizeof c->msg) != 0) {
+        LOG_ERR(c, "%s: %s", fn, c->msg);
+        return INST_ERROR;
+    }
+    return INST_OK;
+}
+
 InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstStepResult *result)
 {
     DynState *s = &c->s;
@@ -771,44 +797,68 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         return INST_DISCARD;
     }
     c->ctx->traj = tr;
+    const SolverLimits lim = solver_limits(&s->solver);
     if (!continuous) {
         /* the physical state is continuous across a jump of the inputs:
-         * re-express it for the new start */
-        const ModelReference start = model_reference_at(&tr.in);
+         * re-express it for the new start, and let the model see whether
+         * the jump is an event of its own (a contact that ends) */
+        const ModelReference start = model_reference_at(&s->ref, &tr.in);
         model_rebase(&c->model, s->y, &s->ref, &start);
         s->ref = start;
-        double scale[MODEL_NSTATES];
-        model_scales(&c->model, &s->inputs, s->y, scale);
-        const SolverLimits lim = solver_limits(&s->solver);
-        if (solver_restart(c->solver, clock_start, s->y, scale, s->rtol, &lim, c->early_return_allowed, c->msg,
-                           sizeof c->msg) != 0) {
-            LOG_ERR(c, "%s: %s", fn, c->msg);
-            return INST_ERROR;
-        }
+        if (model_event(&c->model, &tr, clock_start, s->rtol, s->y, &s->ref))
+            LOG_EVENT(c, "t = %s s: an event of the model at the inputs' jump", TXT_NUM(s->time));
+        if (restart_solver(c, fn, clock_start, s->y, &s->ref, &lim) != INST_OK) return INST_ERROR;
         LOG_EVENT(c, "t = %s s: solver restarted (inputs discontinuous or state restored)", TXT_NUM(s->time));
         s->restart_pending = 0;
     }
     double y[MODEL_NSTATES];
     memcpy(y, s->y, sizeof y); /* the solver advances a copy: s->y stays for a failed step */
+    ModelReference ref = s->ref;
     double t_reached = clock_end;
-    int root = -1;
-    if (solver_advance(c->solver, clock_end, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
-        /* the FMU stays exactly at the start of the failed step */
-        s->restart_pending = 1;
-        s->mode = MODE_STEP_FAILED;
-        LOG_DISCARD(c, "%s from t = %s s with h = %s s failed: %s; the FMU stays at t = %s s, retry with a smaller "
-                       "step or looser solver limits",
-                    fn, TXT_NUM(s->time), TXT_NUM(h), c->msg, TXT_NUM(s->time));
-        return INST_DISCARD;
+    int root = -1, events = 0, restart_next = 0;
+    for (;;) {
+        t_reached = clock_end;
+        root = -1;
+        if (solver_advance(c->solver, clock_end, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
+            /* the FMU stays exactly at the start of the failed step */
+            s->restart_pending = 1;
+            s->mode = MODE_STEP_FAILED;
+            LOG_DISCARD(c, "%s from t = %s s with h = %s s failed: %s; the FMU stays at t = %s s, retry with a "
+                           "smaller step or looser solver limits",
+                        fn, TXT_NUM(s->time), TXT_NUM(h), c->msg, TXT_NUM(s->time));
+            return INST_DISCARD;
+        }
+        if (!(root >= 0 && root < MODEL_NEVENT_ROOTS)) break;
+        /* an event of the model inside the step: the state updated there
+         * (an impact, the start or end of a contact) and the solver
+         * restarted from it; the step goes on to its end */
+        if (++events > INST_MAX_EVENTS_PER_STEP) {
+            s->restart_pending = 1;
+            s->mode = MODE_STEP_FAILED;
+            LOG_DISCARD(c, "%s from t = %s s with h = %s s refused: more than %d events of the model within the step "
+                           "(t = %s s, %s): the FMU stays at t = %s s",
+                        fn, TXT_NUM(s->time), TXT_NUM(h), INST_MAX_EVENTS_PER_STEP,
+                        TXT_NUM(t + (t_reached - clock_start)), model_root_name(root), TXT_NUM(s->time));
+            return INST_DISCARD;
+        }
+        const int changed = model_event(&c->model, &tr, t_reached, s->rtol, y, &ref);
+        LOG_EVENT(c, "t = %s s: %s%s", TXT_NUM(t + (t_reached - clock_start)), model_root_name(root),
+                  changed ? "" : " (no change)");
+        if (t_reached >= clock_end) {
+            restart_next = changed; /* at the step's end: the next step starts from the new state */
+            break;
+        }
+        if (restart_solver(c, fn, t_reached, y, &ref, &lim) != INST_OK) return INST_ERROR;
     }
-    const int early = root >= 0 && t_reached < clock_end;
+    const int early = root >= MODEL_NEVENT_ROOTS && t_reached < clock_end;
     /* the step's end is taken only if the state and every output are finite:
      * an overflow is the model leaving its domain, and the FMU stays at the
      * step's start as for any other refused step */
     DynState next = *s;
     memcpy(next.y, y, sizeof y);
     const ModelInputs at_end = model_inputs_at(&tr, t_reached);
-    next.ref = model_reference_at(&at_end);
+    next.ref = model_reference_at(&ref, &at_end);
+    next.restart_pending = restart_next;
     next.time = early ? t + (t_reached - clock_start) : t_end;
     next.last_successful_time = next.time;
     next.traj = tr;
@@ -933,8 +983,32 @@ InstStatus inst_get_nominals(Instance *c, const char *fn, double nominal[], size
 
 InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], size_t n)
 {
-    (void)z;
     if (!check_count(c, fn, n, MODEL_NEVENT_INDICATORS, "event indicators")) return INST_ERROR;
+#if MODEL_NEVENT_INDICATORS > 0
+    if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
+    double y[MODEL_NSTATES], g[MODEL_NROOTS];
+    ModelReference ref;
+    ModelInputs at;
+    if (c->s.mode & MODE_RUNNING) {
+        if (me_point(c, y, &ref, &at) != 0) {
+            LOG_DISCARD(c, "%s at t = %s s: %s", fn, TXT_NUM(c->s.time), c->msg);
+            return INST_DISCARD;
+        }
+    } else {
+        model_initial_state(&c->model, &c->s.inputs, y, &ref);
+    }
+    /* the event indicators are the model's event roots */
+    model_roots(&c->model, &c->s.traj, c->s.time, &ref, y, g);
+    for (size_t i = 0; i < n; ++i) {
+        z[i] = g[i];
+        if (!isfinite(z[i])) {
+            LOG_DISCARD(c, "%s at t = %s s: event indicator %zu = %g is not finite", fn, TXT_NUM(c->s.time), i, z[i]);
+            return INST_DISCARD;
+        }
+    }
+#else
+    (void)z;
+#endif
     return INST_OK;
 }
 
@@ -962,6 +1036,10 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
     double y[MODEL_NSTATES];
     ModelReference ref;
     me_view(c, &c->s, y, &ref);
+    /* the model's own event (the environment located an event indicator's
+     * crossing, or the inputs jumped): impacts, contacts */
+    if (model_event(&c->model, &c->s.traj, c->s.time, c->s.rtol, y, &ref))
+        LOG_EVENT(c, "t = %s s: an event of the model", TXT_NUM(c->s.time));
     *states_changed = memcmp(y, c->s.y, sizeof y) != 0;
     memcpy(c->s.y, y, sizeof y);
     c->s.ref = ref;

@@ -53,6 +53,10 @@ typedef struct {
     double last_successful_time; /* where the FMU is now */
 } InstStepResult;
 
+/* The most events of the model (impacts, contacts) one Co-Simulation step
+ * may hold: beyond it the events chatter and the step is refused. */
+#define INST_MAX_EVENTS_PER_STEP 10000
+
 /* Capabilities, for the shims and the model descriptions alike. */
 #define INST_CAN_GET_SET_STATE 1
 #define INST_CAN_SERIALIZE_STATE 1

@@ -4,15 +4,20 @@
  * ModelInputs, ModelOutputs, Model, ModelReference and ModelOutputPartials,
  * the sizes MODEL_NSTATES (continuous states), MODEL_NSOLVED (of which
  * CVODE solves the first ones in Co-Simulation; the rest are quadratures),
- * MODEL_NINPUTS, MODEL_NROOTS, MODEL_NEVENT_INDICATORS, the variable table
- * MODEL_VARIABLES(X) and the units MODEL_UNITS(U).
+ * MODEL_NINPUTS, MODEL_NROOTS (root functions, of which the first
+ * MODEL_NEVENT_ROOTS are the model's own events, watched always, and the
+ * rest are where FMI 3 Co-Simulation may return early), MODEL_NEVENT_INDICATORS
+ * (Model Exchange's event indicators: 0, or the event roots), the variable
+ * table MODEL_VARIABLES(X) and the units MODEL_UNITS(U).
  *
  * The inputs set at an instant t0 define a trajectory: the binding says how
  * they evolve from there (a position imposed as x + v tau + a tau^2 / 2, or
  * inputs simply held), whether new inputs continue a trajectory, and where
  * the model's domain ends.  The solver state refers to a ModelReference
- * (for the actuator, the configuration the charge deficit is measured from),
- * which the binding re-expresses when the inputs jump. */
+ * (for the actuator, the configuration the charge deficit is measured from;
+ * for the actuator driving a load, also its contact with the stops, the
+ * model's discrete state), which the binding re-expresses when the inputs
+ * jump and updates at the model's events. */
 #ifndef MODEL_API_H
 #define MODEL_API_H
 
@@ -58,9 +63,10 @@ int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t 
 int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len);
 /* The initial state at the inputs, and what it refers to. */
 void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_NSTATES], ModelReference *ref);
-/* What a state at these inputs refers to; and the state re-expressed from
- * one reference to another (the physical state kept). */
-ModelReference model_reference_at(const ModelInputs *in);
+/* What a state at these inputs refers to (keeping of the current reference
+ * what the inputs do not define); and the state re-expressed from one
+ * reference to another (the physical state kept). */
+ModelReference model_reference_at(const ModelReference *current, const ModelInputs *in);
 /* The reference of a Model Exchange state, which follows the trajectory
  * between events: updated to the inputs now, keeping what only an event
  * changes (the actuator: x follows, V_ref stays). */
@@ -70,12 +76,23 @@ void model_reference_follow(ModelReference *ref, const ModelInputs *now);
  * source voltage): the FMU then asks for a step event. */
 int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now);
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to);
-/* Co-Simulation along a trajectory: the rates of the solved states, their
- * Jacobian (row-major), the quadratures' rates and the root functions. */
-void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *ydot);
-void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *J);
-void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *rates);
-void model_roots(const Model *m, const ModelTrajectory *tr, double t, const double *y, double *g);
+/* Co-Simulation along a trajectory, the state referring to ref: the rates
+ * of the solved states, their Jacobian (row-major), the quadratures' rates;
+ * and, in any interface, the root functions (of the solved states, which
+ * come first in y). */
+void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                      double *ydot);
+void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                           const double *y, double *J);
+void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                            const double *y, double *rates);
+void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                 double *g);
+/* The model's event at t (an event root crossed, or an event of Model
+ * Exchange): the state and its reference updated as the model requires
+ * (an impact, a contact that begins or ends); rtol is the relative
+ * tolerance of the run.  Returns 1 if anything changed. */
+int model_event(const Model *m, const ModelTrajectory *tr, double t, double rtol, double *y, ModelReference *ref);
 /* What a state refers to lies in the domain (a restored state): 0, or -1. */
 int model_check_reference(const Model *m, const ModelReference *ref, char *msg, size_t len);
 /* Any interface, at the instant t of a trajectory, the state y referring
