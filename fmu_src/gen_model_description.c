@@ -366,6 +366,9 @@ static int write_fmi3(FILE *f, const char *tok)
     for (size_t i = 0; i < NVARS; ++i)
         if (is_unknown_output(&VARS[i]) || is_state(&VARS[i]) || is_derivative(&VARS[i]))
             fprintf(f, "    <InitialUnknown valueReference=\"%u\"/>\n", VARS[i].vr);
+    /* FMI 3 names its event indicators: the table's INDICATOR rows */
+    for (size_t i = 0; i < NVARS; ++i)
+        if (VARS[i].group == VG_INDICATOR) fprintf(f, "    <EventIndicator valueReference=\"%u\"/>\n", VARS[i].vr);
     fprintf(f, "  </ModelStructure>\n</fmiModelDescription>\n");
     return 0;
 }
@@ -381,6 +384,13 @@ int main(int argc, char **argv)
             fprintf(stderr, "the variable table: value references must increase from 1 (%s)\n", VARS[i].name);
             return 1;
         }
+    size_t indicators = 0;
+    for (size_t i = 0; i < NVARS; ++i) indicators += VARS[i].group == VG_INDICATOR;
+    if (indicators != MODEL_NEVENT_INDICATORS) {
+        fprintf(stderr, "the variable table names %zu event indicators, the model has %d\n", indicators,
+                MODEL_NEVENT_INDICATORS);
+        return 1;
+    }
     char tok[40];
     token(tok);
     FILE *f = fopen(argv[2], "w");

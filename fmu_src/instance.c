@@ -527,6 +527,10 @@ static int local_value(Instance *c, const VarInfo *v, double *value)
     }
     if (v->group == VG_STATE) {
         *value = y[v->offset];
+    } else if (v->group == VG_INDICATOR) {
+        double g[MODEL_NROOTS > 0 ? MODEL_NROOTS : 1];
+        model_roots(&c->model, &tr, t, &ref, y, g);
+        *value = g[v->offset];
     } else {
         double ydot[MODEL_NSTATES];
         model_rates(&c->model, &tr, t, &ref, y, ydot);

@@ -102,6 +102,8 @@ typedef LoadOutputPartials ModelOutputPartials;
     X(169, "E_damp", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, E_damp, "J", 0, RANGE_ANY, DEP_ST(LS_EDAMP), 0, "Energy dissipated in the load's damper, int load.c v^2 dt") \
     X(170, "W_ve", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, W_ve, "J", 0, RANGE_ANY, DEP_ST(LS_WVE), 0, "Work done on the viscoelastic film (stored and dissipated), int F_ve v dt") \
     X(171, "E_impact", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, E_impact, "J", 0, RANGE_ANY, DEP_ST(LS_EIMP), 0, "Kinetic energy lost in impacts on the stops (restitution stop.e) and in coming to rest there") \
+    X(175, "stop.indicator_min", REAL, LOCAL, CONTINUOUS, CALCULATED, INDICATOR, 0, "1", 0, RANGE_ANY, DEP_NONE, 0, "Event indicator of stop.x_min, only its sign matters: (x - stop.x_min) / (stop.x_max - stop.x_min) while free, F_stop / 1 N at rest on the stop") \
+    X(176, "stop.indicator_max", REAL, LOCAL, CONTINUOUS, CALCULATED, INDICATOR, 1, "1", 0, RANGE_ANY, DEP_NONE, 0, "Event indicator of stop.x_max, only its sign matters: (stop.x_max - x) / (stop.x_max - stop.x_min) while free, -F_stop / 1 N at rest on the stop") \
     X(181, "der(state.u)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_V | DEP_U, 141, "Rate of the charge deficit (eq. 4 in deficit form)") \
     X(182, "der(state.h1)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_H1, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(LS_H1), 142, "Rate of the branch-1 history") \
     X(183, "der(state.h2)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_H2, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(LS_H2), 143, "Rate of the branch-2 history") \

@@ -260,12 +260,17 @@ void load_roots(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, co
 {
     LoadEval e;
     load_evaluate(m, in, ref, y, &e);
-    const double x = y[LS_X];
+    /* the stops' roots, dimensionless (only their sign matters): the
+     * distance to a stop as a fraction of the stroke while free, the stop's
+     * force in newtons in contact */
+    const double stroke = m->x_max - m->x_min;
+    const double to_min = stroke > 0.0 ? (y[LS_X] - m->x_min) / stroke : 1.0;
+    const double to_max = stroke > 0.0 ? (m->x_max - y[LS_X]) / stroke : 1.0;
     switch (ref->contact) {
-    case CONTACT_MIN: g[0] = e.F_stop, g[1] = m->x_max - x; break;
-    case CONTACT_MAX: g[0] = x - m->x_min, g[1] = -e.F_stop; break;
+    case CONTACT_MIN: g[0] = e.F_stop / 1.0, g[1] = to_max; break;
+    case CONTACT_MAX: g[0] = to_min, g[1] = -e.F_stop / 1.0; break;
     case CONTACT_CLAMPED: g[0] = g[1] = 1.0; break;
-    default: g[0] = x - m->x_min, g[1] = m->x_max - x; break;
+    default: g[0] = to_min, g[1] = to_max; break;
     }
     g[2] = e.film.F_f;
     g[3] = fabs(e.film.E_field) - m->film.E_breakdown;

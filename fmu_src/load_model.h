@@ -127,10 +127,10 @@ typedef struct {
 void load_outputs_partials(const LoadModel *m, const LoadInputs *in, const LoadRef *ref,
                            const double y[LOAD_NSTATES], LoadOutputPartials *d);
 
-/* Root functions: [0], [1] the events of the stops (free: x - x_min and
- * x_max - x; in contact: the stop's force, which turns negative at the
- * release), then the early-return roots of the first FMU (F_f, and |E| -
- * E_breakdown). */
+/* Root functions: [0], [1] the events of the stops, dimensionless (free:
+ * (x - x_min) / stroke and (x_max - x) / stroke; in contact: the stop's
+ * force over 1 N, which changes sign at the release), then the early-return
+ * roots of the first FMU (F_f, and |E| - E_breakdown). */
 #define LOAD_NEVENT_ROOTS 2
 #define LOAD_NROOTS 4
 void load_roots(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],

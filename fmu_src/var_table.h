@@ -10,7 +10,8 @@
  *                parameters, by causality), SOLVER (the instance's solver
  *                settings), COUNTER (the instance's solver counters), STATE
  *                (field = index into the continuous states) or DERIVATIVE
- *                (field = index of the state it is the derivative of)
+ *                (field = index of the state it is the derivative of) or
+ *                INDICATOR (field = index of the event indicator)
  *   range        VarRange of a parameter, checked when it is set and restored
  *   dep          what an output or derivative depends on at the same instant:
  *                DEP_IN(k) the k-th input, DEP_ST(k) the k-th continuous state
@@ -28,7 +29,7 @@ typedef enum { VT_REAL, VT_INTEGER, VT_BOOLEAN } VarType;
 typedef enum { VC_INPUT, VC_OUTPUT, VC_PARAMETER, VC_LOCAL } VarCausality;
 typedef enum { VV_CONTINUOUS, VV_DISCRETE, VV_FIXED } VarVariability;
 typedef enum { VI_EXACT, VI_CALCULATED } VarInitial;
-typedef enum { VG_MODEL, VG_SOLVER, VG_COUNTER, VG_STATE, VG_DERIVATIVE } VarGroup;
+typedef enum { VG_MODEL, VG_SOLVER, VG_COUNTER, VG_STATE, VG_DERIVATIVE, VG_INDICATOR } VarGroup;
 
 /* The physical range of one parameter. */
 typedef enum {
@@ -94,12 +95,14 @@ int var_range_check(VarRange range, const char *name, double value, char *msg, s
 #define VAR_GROUP_COUNTER VG_COUNTER
 #define VAR_GROUP_STATE VG_STATE
 #define VAR_GROUP_DERIVATIVE VG_DERIVATIVE
+#define VAR_GROUP_INDICATOR VG_INDICATOR
 
 #define VAR_OFFSET_MODEL(caus, field) offsetof(VAR_STRUCT_MODEL_##caus, field)
 #define VAR_OFFSET_SOLVER(caus, field) offsetof(VAR_STRUCT_SOLVER_##caus, field)
 #define VAR_OFFSET_COUNTER(caus, field) offsetof(VAR_STRUCT_COUNTER_##caus, field)
 #define VAR_OFFSET_STATE(caus, field) (field)
 #define VAR_OFFSET_DERIVATIVE(caus, field) (field)
+#define VAR_OFFSET_INDICATOR(caus, field) (field)
 
 #define VAR_INFO(vr, name, type, caus, variab, init, group, field, unit, start, range, dep, der, desc)            \
     {vr, name, VAR_TYPE_##type, VAR_CAUS_##caus, VAR_VARIAB_##variab, VAR_INIT_##init, VAR_GROUP_##group,        \

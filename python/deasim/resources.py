@@ -18,6 +18,8 @@ POSITION_MODEL = "ConstantForceDEA"
 LOAD_MODEL = "ConstantForceDEA_Load"
 MODELS = (POSITION_MODEL, LOAD_MODEL)
 ENV_FMU = "DEASIM_FMU"
+ENV_LOAD_FMU = "DEASIM_LOAD_FMU"
+ENV_OF = {POSITION_MODEL: ENV_FMU, LOAD_MODEL: ENV_LOAD_FMU}
 
 
 class FMUNotFound(FileNotFoundError):
@@ -48,13 +50,15 @@ def packaged_fmu(model: str = POSITION_MODEL, fmi: int = 2) -> Path:
 
 
 def fmu_path(fmu: str | Path | None = None, model: str = POSITION_MODEL, fmi: int | None = None) -> Path:
-    """The FMU a run uses: `fmu` if given, else $DEASIM_FMU for the
-    position-driven model, else the packaged one of the FMI version asked for
-    (2 by default). The file is checked to be that model; an explicit file's
-    FMI version must match `fmi` when both are given."""
+    """The FMU a run uses: `fmu` if given, else $DEASIM_FMU (the
+    position-driven model) or $DEASIM_LOAD_FMU (the load-driving one), else
+    the packaged one of the FMI version asked for (2 by default). The file is
+    checked to be that model; an explicit file's FMI version must match `fmi`
+    when both are given."""
     source = "the fmu argument"
-    if fmu is None and model == POSITION_MODEL and os.environ.get(ENV_FMU):
-        fmu, source = os.environ[ENV_FMU], f"${ENV_FMU}"
+    env = ENV_OF.get(model)
+    if fmu is None and env and os.environ.get(env):
+        fmu, source = os.environ[env], f"${env}"
     if fmu is None:
         return check_fmu(packaged_fmu(model, fmi or 2), model, fmi)
     path = Path(fmu)

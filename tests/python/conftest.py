@@ -21,6 +21,14 @@ def fmu_path() -> Path:
     return path
 
 
+@pytest.fixture(scope="session")
+def load_fmu_path() -> Path:
+    """ConstantForceDEA_Load.fmu ($DEASIM_LOAD_FMU, or the packaged one)."""
+    from deasim.resources import LOAD_MODEL, fmu_path as find
+
+    return find(model=LOAD_MODEL)
+
+
 @pytest.fixture
 def raw(fmu_path: Path):
     fmu = RawFMU(fmu_path)
