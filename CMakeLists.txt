@@ -111,6 +111,8 @@ endfunction()
 
 add_fmu(ConstantForceDEA dea_binding.h fmu_src/dea_binding.c)
 add_fmu(ConstantForceDEA_Load load_binding.h fmu_src/load_binding.c)
+# a spring-damper load for co-simulation with the load FMU, on the same core
+add_fmu(LoadSpringDamper spring_binding.h fmu_src/spring_binding.c)
 
 # C unit tests of each subsystem, run by ctest.
 enable_testing()

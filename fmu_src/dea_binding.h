@@ -7,6 +7,7 @@
 
 #include "dea_model.h"
 #include "dea_variables.h"
+#include "solver_variables.h"
 #include "var_table.h"
 
 #define MODEL_IDENTIFIER "ConstantForceDEA"

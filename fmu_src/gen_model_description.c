@@ -273,7 +273,8 @@ static void fmi3_capabilities(FILE *f, const char *kind)
         fprintf(f, "\n    canHandleVariableCommunicationStepSize=\"%s\" maxOutputDerivativeOrder=\"0\"\n"
                    "    providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"%s\"\n"
                    "    canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\"/>\n",
-                INST_CAN_HANDLE_VARIABLE_STEP ? "true" : "false", INST_CAN_RETURN_EARLY ? "true" : "false");
+                INST_CAN_HANDLE_VARIABLE_STEP ? "true" : "false",
+                INST_CAN_RETURN_EARLY && MODEL_NROOTS > MODEL_NEVENT_ROOTS ? "true" : "false");
     else
         fprintf(f, "\n    needsCompletedIntegratorStep=\"%s\" providesEvaluateDiscreteStates=\"false\"/>\n",
                 INST_NEEDS_COMPLETED_INTEGRATOR_STEP ? "true" : "false");

@@ -7,6 +7,7 @@
 
 #include "dea_variables.h"
 #include "load_model.h"
+#include "solver_variables.h"
 #include "var_table.h"
 
 #define MODEL_IDENTIFIER "ConstantForceDEA_Load"

@@ -39,13 +39,25 @@ def parse_param(text: str) -> tuple[str, Any]:
         raise UsageError(f"--param {name}: value {value!r} is not a number or true/false") from None
 
 
-def make_actuator(args: argparse.Namespace) -> Actuator:
+def command_params(args: argparse.Namespace) -> dict[str, Any]:
+    """--params FILE then every --param NAME=VALUE."""
     params: dict[str, Any] = {}
     if getattr(args, "params", None):
         params.update(load_parameters(args.params))
     for p in getattr(args, "param", None) or []:
         k, v = parse_param(p)
         params[k] = v
+    return params
+
+
+def make_load_actuator(args: argparse.Namespace) -> Any:
+    from deasim.load import LoadActuator
+
+    return LoadActuator(getattr(args, "load_fmu", None), params=command_params(args), fmi=getattr(args, "fmi", None))
+
+
+def make_actuator(args: argparse.Namespace) -> Actuator:
+    params = command_params(args)
     return Actuator(getattr(args, "fmu", None), params=params, fmi=getattr(args, "fmi", None),
                     interface=getattr(args, "interface", "cs"))
 
@@ -70,8 +82,14 @@ def format_summary(summary: dict[str, Any], indent: int = 2) -> str:
     return "\n".join(lines)
 
 
-def run_scenario(name: str, act: Actuator, out_dir: Path, quiet: bool, **kwargs: Any) -> ScenarioOutput:
-    scenario = SCENARIOS[name]
+def all_scenarios() -> dict[str, Any]:
+    from deasim.load_scenarios import LOAD_SCENARIOS
+
+    return {**SCENARIOS, **LOAD_SCENARIOS}
+
+
+def run_scenario(name: str, act: Any, out_dir: Path, quiet: bool, **kwargs: Any) -> ScenarioOutput:
+    scenario = all_scenarios()[name]
     result = scenario(act, progress=not quiet, **kwargs)
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = result.write_csv(out_dir / f"{name}.csv")
@@ -103,8 +121,13 @@ def thrust_table(out: ScenarioOutput, step_mm: float = 1.0) -> str:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    if args.name not in SCENARIOS:
-        raise UsageError(f"unknown scenario {args.name!r}; scenarios are {', '.join(SCENARIOS)}")
+    scenarios = all_scenarios()
+    if args.name not in scenarios:
+        raise UsageError(f"unknown scenario {args.name!r}; scenarios are {', '.join(scenarios)}")
+    if scenarios[args.name].driver == "load":
+        with make_load_actuator(args) as act:
+            run_scenario(args.name, act, Path(args.out), args.quiet)
+        return 0
     with make_actuator(args) as act:
         run_scenario(args.name, act, Path(args.out), args.quiet)
     return 0
@@ -296,6 +319,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="deasim", description="Constant-force DEA simulations through the ConstantForceDEA FMU")
     p.add_argument("--fmu", help="path of a ConstantForceDEA FMU (default: $DEASIM_FMU, else the one the package carries)")
+    p.add_argument("--load-fmu", help="path of a ConstantForceDEA_Load FMU for the load scenarios "
+                   "(default: $DEASIM_LOAD_FMU, else the packaged one)")
     p.add_argument("--fmi", type=int, choices=(2, 3), default=None,
                    help="FMI version of the packaged FMU for run, demo and paper (default 2; a --fmu file has its own)")
     p.add_argument("--interface", choices=("cs", "me"), default="cs",
@@ -307,7 +332,7 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("--params", metavar="FILE.json", help="parameters in the form of parameters.json")
         sp.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    r = sub.add_parser("run", help="run a named scenario: " + "; ".join(f"{k} ({v.title})" for k, v in SCENARIOS.items()))
+    r = sub.add_parser("run", help="run a named scenario: " + "; ".join(f"{k} ({v.title})" for k, v in all_scenarios().items()))
     r.add_argument("name")
     r.add_argument("--out", default="out", help="output folder (default: out/)")
     common(r)

@@ -16,7 +16,8 @@ from fmpy import read_model_description
 
 POSITION_MODEL = "ConstantForceDEA"
 LOAD_MODEL = "ConstantForceDEA_Load"
-MODELS = (POSITION_MODEL, LOAD_MODEL)
+SPRING_MODEL = "LoadSpringDamper"  # a second FMU for co-simulation with the load FMU
+MODELS = (POSITION_MODEL, LOAD_MODEL, SPRING_MODEL)
 ENV_FMU = "DEASIM_FMU"
 ENV_LOAD_FMU = "DEASIM_LOAD_FMU"
 ENV_OF = {POSITION_MODEL: ENV_FMU, LOAD_MODEL: ENV_LOAD_FMU}

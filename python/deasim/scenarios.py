@@ -32,30 +32,9 @@ import numpy as np
 
 from deasim.actuator import Actuator, Result
 from deasim.profiles import MotionProfile, VoltageProfile
+from deasim.scenario_base import MM, Scenario, ScenarioOutput
 
-MM = 1e-3
-
-
-@dataclass
-class ScenarioOutput:
-    name: str
-    runs: dict[str, Result]
-    summary: dict[str, Any]
-    notes: list[str] = field(default_factory=list)
-
-    def write_csv(self, path: str | Path) -> Path:
-        """All runs in one CSV with a `run` column."""
-        path = Path(path)
-        first = next(iter(self.runs.values()))
-        names = list(first.names)
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["run"] + names)
-            for label, res in self.runs.items():
-                for i in range(len(res)):
-                    w.writerow([label] + [repr(float(res.data[n][i])) for n in names])
-        return path
-
+__all__ = ["MM", "SCENARIOS", "Scenario", "ScenarioOutput"]
 
 # -- profiles of the seed's tests --------------------------------------------
 
@@ -379,33 +358,6 @@ def fit_two_exponentials(t: np.ndarray, y: np.ndarray, guess: tuple[float, float
     p0 = [float(y[-1]), 0.5 * span, math.log(guess[0]), 0.5 * span, math.log(guess[1])]
     popt, _ = curve_fit(model, t, y, p0=p0, maxfev=20000)
     return tuple(sorted((float(math.exp(popt[2])), float(math.exp(popt[4])))))  # type: ignore[return-value]
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """A named experiment: its run, which returns the runs and the summary,
-    and its figures (a function name in deasim.figures, imported when the
-    figures are drawn, so that running needs no plotting library loaded)."""
-
-    name: str
-    title: str
-    run: Callable[..., ScenarioOutput]
-    figure_function: str
-
-    def __call__(self, act: Actuator, **kwargs: Any) -> ScenarioOutput:
-        return self.run(act, **kwargs)
-
-    def defaults(self) -> dict[str, Any]:
-        import inspect
-
-        return {k: p.default for k, p in inspect.signature(self.run).parameters.items()
-                if p.default is not inspect.Parameter.empty}
-
-    def figures(self, out: ScenarioOutput, folder: Path) -> list[Path]:
-        from deasim import figures
-
-        folder.mkdir(parents=True, exist_ok=True)
-        return getattr(figures, self.figure_function)(out, folder)
 
 
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
