@@ -104,10 +104,9 @@ class Simulator:
 
     def force_and_current(self, m: Measurement, film: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
         motion, volts = profiles_of(m)
-        self.act.params = {}
-        self.act.set_params({**self.fixed, **film})
         self.runs += 1
-        res = self.act.run(motion, volts, grid=m.t, outputs=["F_f", "i_B"])
+        with self.act.overridden({**self.fixed, **film}):
+            res = self.act.run(motion, volts, grid=m.t, outputs=["F_f", "i_B"])
         return res["F_f"], res["i_B"]
 
     def close(self) -> None:
@@ -188,9 +187,6 @@ def elastic_fit(m: Measurement, geom: dict[str, float], starts: int = 6, seed: i
 
 # -- the fit --------------------------------------------------------------------------
 
-_JOB: dict[str, Any] = {}  # what a forked start needs (set by fit_film before the pool forks)
-
-
 def params_of(z: np.ndarray) -> dict[str, float]:
     """Constants from the search vector: the eight film constants, then (when
     the data hold currents) log eps_r, log R_E, log R_L."""
@@ -218,14 +214,26 @@ def joint_residuals(sim: Simulator, data: Sequence[Measurement], z: np.ndarray) 
     return np.concatenate(parts)
 
 
-def _refine_from(z0: np.ndarray) -> tuple[np.ndarray, float, int, int]:
-    sim = Simulator(_JOB["fixed"], _JOB["fmu"])
-    try:
-        r = least_squares(lambda z: joint_residuals(sim, _JOB["data"], z), z0, bounds=_JOB["bounds"], x_scale="jac",
-                          max_nfev=40, xtol=1e-10, ftol=1e-10, diff_step=1e-4)
-        return r.x, float(r.cost), int(r.nfev), sim.runs
-    finally:
-        sim.close()
+@dataclass(frozen=True)
+class RefineJob:
+    """One start of the joint refinement, as a worker process receives it:
+    plain data, picklable, so that a pool works with any start method
+    (fork on Linux, spawn on macOS and Windows)."""
+
+    fixed: dict[str, Any]
+    fmu: str | None
+    data: tuple[Measurement, ...]
+    bounds: tuple[np.ndarray, np.ndarray]
+    max_nfev: int = 40
+
+    def __call__(self, z0: np.ndarray) -> tuple[np.ndarray, float, int, int]:
+        sim = Simulator(self.fixed, self.fmu)
+        try:
+            r = least_squares(lambda z: joint_residuals(sim, self.data, z), z0, bounds=self.bounds, x_scale="jac",
+                              max_nfev=self.max_nfev, xtol=1e-10, ftol=1e-10, diff_step=1e-4)
+            return r.x, float(r.cost), int(r.nfev), sim.runs
+        finally:
+            sim.close()
 
 
 def _polish(sim: Simulator, data: Sequence[Measurement], z0: np.ndarray, bounds: Any) -> Any:
@@ -270,8 +278,10 @@ def rms_report(sim: Simulator, film: dict[str, float], data: Sequence[Measuremen
 
 def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[Measurement] = (),
              fixed: dict[str, Any] | None = None, fmu: str | Path | None = None, starts: int = 4, seed: int = 0,
-             thin_to_hz: float = 5.0) -> FitResult:
-    """The seed's two steps, then the joint refinement; RMS errors on every file."""
+             thin_to_hz: float = 5.0, start_method: str | None = None) -> FitResult:
+    """The seed's two steps, then the joint refinement; RMS errors on every file.
+    The refinement's starts run in a process pool of `start_method` ("fork",
+    "spawn", "forkserver"; default: the platform's)."""
     t_start = time.perf_counter()
     fixed = dict(fixed or {})
     sim = Simulator(fixed, fmu)
@@ -319,15 +329,15 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         z_two = np.clip(z_two, lo + 1e-9, hi - 1e-9)
         z_starts = [z_two] + [np.clip(z_two + rng.normal(0, 0.25, z_two.size), lo + 1e-9, hi - 1e-9)
                               for _ in range(starts - 1)]
-        _JOB.update(fixed=fixed, fmu=fmu, data=thin_data, bounds=(lo, hi))
+        job = RefineJob(fixed, str(fmu) if fmu is not None else None, tuple(thin_data), (lo, hi))
         import multiprocessing as mp
 
         workers = max(1, min(len(z_starts), mp.cpu_count() or 1))
         if workers > 1:
-            with mp.get_context("fork").Pool(workers) as pool:
-                results = pool.map(_refine_from, z_starts)
+            with mp.get_context(start_method).Pool(workers) as pool:
+                results = pool.map(job, z_starts)
         else:
-            results = [_refine_from(z) for z in z_starts]
+            results = [job(z) for z in z_starts]
         tried = [{"start": j, "cost": r[1], "nfev": r[2]} for j, r in enumerate(results)]
         runs_elsewhere = sum(r[3] for r in results)
         j_best = int(np.argmin([r[1] for r in results]))

@@ -235,13 +235,9 @@ class Design:
 
 def film_force_along_cycle(act: Actuator, voltage: float, v_max: float) -> tuple[Result, float]:
     """The work cycle with the frame disabled: the film's force and the motion."""
-    saved = dict(act.params)
-    act.set_params({"frame.enabled": False})
-    try:
-        motion, volts, t_open = work_cycle_profiles(v_max, voltage)
+    motion, volts, t_open = work_cycle_profiles(v_max, voltage)
+    with act.overridden({"frame.enabled": False}):
         res = act.run(motion, volts, dt=min(0.01, 0.02 * MM / v_max))
-    finally:
-        act.params = saved
     return res, t_open
 
 

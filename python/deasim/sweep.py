@@ -175,9 +175,8 @@ def run_point(act: Actuator, spec: Spec, index: int, point: dict[str, float]) ->
         else:
             params[name] = value
     try:
-        act.params = {}
-        act.set_params(params)
-        out = SCENARIOS[spec.scenario](act, **kwargs)
+        with act.overridden(params):
+            out = SCENARIOS[spec.scenario](act, **kwargs)
         for key in spec.summaries:
             row[key] = summary_value(out, key)
         row["error"] = ""

@@ -1,5 +1,5 @@
 """Accuracy of the FMU against closed forms and independent formulations,
-at tolerance 1e-9, each within 1e-6 of the output's range (issue 2)."""
+at tolerance 1e-9, each within 1e-6 of the output's range."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Every bad value the FMU can be fed, table-driven, each case in a child
 process so that a crash would show as a dead child and not take pytest down
-(issue 3).  Each case gives its documented status and a log message naming
+Each case gives its documented status and a log message naming
 the value and the allowed range; the outputs are never NaN."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Random sequences of FMI calls, legal and illegal (issue 3).
+"""Random sequences of FMI calls, legal and illegal.
 
 A hypothesis state machine drives one instance (`fmu`) with any call in any
 order.  A second instance (`twin`) receives only the calls that `fmu`

@@ -1,4 +1,4 @@
-"""Identification of the film's constants (issue 5): on data the FMU itself
+"""Identification of the film's constants: on data the FMU itself
 generates with constants unknown to the fit, the refined fit predicts every
 validation test within 0.5 % RMS of its force range; the seed's two-step
 procedure alone does not."""
@@ -122,3 +122,27 @@ def test_with_voltage_and_current_the_electrical_constants_are_fitted_too(fmu_pa
     assert res.values["film.eps_r"] == pytest.approx(4.0, rel=0.02)
     assert res.values["elec.R_L"] == pytest.approx(5e10, rel=0.05)
     assert res.rms["refined"]["v1"]["rms_percent_of_range"] < res.rms["two_step"]["v1"]["rms_percent_of_range"]
+
+
+@pytest.mark.parametrize("start_method", ["spawn", "forkserver"])
+def test_a_refinement_start_runs_the_same_in_a_spawned_worker(fmu_path, start_method):
+    """The pool's job is plain picklable data (no global set before a fork):
+    a worker started with spawn, as on macOS and Windows, gives exactly what
+    the same start gives in this process."""
+    import multiprocessing as mp
+
+    from deasim.fit import Z_BOUNDS, RefineJob, to_z
+
+    motion = ramp_hold_motion(10 * MM, hold=2.0)
+    t = np.arange(0.0, motion.end_time, 0.1)
+    with Actuator(fmu_path, tolerance=1e-8, **{"frame.enabled": False}, **TRUE) as act:
+        r = act.run(motion, VoltageProfile(0.0), grid=t, outputs=["F_f"])
+    x = np.array([motion.state(float(tt))[0] for tt in t])
+    m = Measurement("fast", t, x, np.zeros(t.size), r["F_f"])
+    job = RefineJob({"frame.enabled": False}, str(fmu_path), (m,), Z_BOUNDS, max_nfev=3)
+    z0 = np.clip(to_z(TRUE) + 0.05, Z_BOUNDS[0] + 1e-9, Z_BOUNDS[1] - 1e-9)
+    here = job(z0)
+    with mp.get_context(start_method).Pool(2) as pool:
+        there = pool.map(job, [z0, z0])
+    for result in there:
+        assert np.array_equal(result[0], here[0]) and result[1] == here[1] and result[2] == here[2]

@@ -1,5 +1,5 @@
 """FMI behaviour of one instance: outputs follow inputs, refused values name
-themselves, state save and restore, reset, logging (issue 2)."""
+themselves, state save and restore, reset, logging."""
 
 from __future__ import annotations
 

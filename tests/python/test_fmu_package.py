@@ -1,5 +1,5 @@
 """The FMU as a file: FMI 2.0 validity, self-containment, exports and the
-model description against the contract (issue 2)."""
+model description against the contract."""
 
 from __future__ import annotations
 
@@ -95,7 +95,7 @@ def test_only_fmi2_symbols_are_exported(binary):
 def test_variables_units_and_defaults_follow_the_contract(fmu_path):
     md = read_model_description(str(fmu_path))
     assert md.fmiVersion == "2.0" and md.variableNamingConvention == "structured"
-    # one binary, both interfaces (the contract since the interfaces issue)
+    # one binary, both interfaces (as the contract says)
     assert md.coSimulation.modelIdentifier == md.modelExchange.modelIdentifier == "ConstantForceDEA"
     by_name = {v.name: v for v in md.modelVariables}
     units = {u.name for u in md.unitDefinitions}

@@ -1,4 +1,4 @@
-"""Frame design and hinge dimensioning (issue 6)."""
+"""Frame design and hinge dimensioning: the designed frame's thrust is flat within its band, the hinges within their stress."""
 
 from __future__ import annotations
 

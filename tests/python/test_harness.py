@@ -1,4 +1,4 @@
-"""The Actuator over fmpy, the scenarios, the CLI and the reference results (issue 4)."""
+"""The Actuator over fmpy, the scenarios, the CLI and the reference results."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Independent FMI tools agree on the FMU (issue 3): fmpy's validator and
+"""Independent FMI tools agree on the FMU: fmpy's validator and
 fmutool are in test_fmu_package.py; here libcosim (Open Simulation Platform's
 master, through libcosimpy) and fmpy run the same work cycle."""
 

@@ -1,5 +1,5 @@
 """Independent instances, threads, state round trips at random points and
-solver failure (issue 3)."""
+solver failure."""
 
 from __future__ import annotations
 

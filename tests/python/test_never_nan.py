@@ -63,7 +63,7 @@ def frame(r_c: float, r_r: float, r_s0: float) -> dict[str, float]:
 
 
 @pytest.mark.parametrize("params,x,fragment", [
-    # the issue's example: r_c + r_r is 0.036000000000000004 in doubles, the start 0.036
+    # a linkage sized to end exactly at the stroke: r_c + r_r is 0.036000000000000004 in doubles, the start 0.036
     (frame(0.02, 0.016, 0.03), 0.036, "input x = 0.036 m is out of range: the frame (r_c = 0.02 m, r_r = 0.016 m)"),
     # a start one ulp inside the end of the reach
     (frame(0.02, 0.016, 0.03), math.nextafter(0.02 + 0.016, 0.0), "reaches (0.012, 0.036) m"),
@@ -411,7 +411,7 @@ def test_every_step_succeeds_at_every_step_size_and_tolerance(voltage, dt):
         drive(motion, volts, dt, tol)
 
 
-def test_the_issues_failing_run_succeeds():
+def test_a_jump_of_a_at_0_05_s_steps_and_tolerance_1e_9_is_not_discarded():
     """6 kV at t = 0.2 s, at rest at 14 mm until 0.5 s, then 0.01 m/s2 towards
     10 mm/s, 0.05 s steps, tolerance 1e-9 (it used to be discarded at 0.5 s)."""
     motion = MotionProfile(0.014).hold(0.5).move(0.036, 0.01, 0.01)

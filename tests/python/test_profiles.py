@@ -1,4 +1,4 @@
-"""Motion and voltage profiles: exact v and a, breakpoints on the grid (issue 4)."""
+"""Motion and voltage profiles: exact v and a, breakpoints on the grid."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Sweeps and Monte Carlo on Dask (issue 8): identical to a serial run and
+"""Sweeps and Monte Carlo on Dask: identical to a serial run and
 independent of the number of workers; failed runs are recorded."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The Python twin (scipy solve_ivp on the seed's equations written again)
-agrees with the FMU (issue 7's cross-check)."""
+agrees with the FMU."""
 
 from __future__ import annotations
 
