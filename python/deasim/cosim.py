@@ -91,11 +91,9 @@ def fmpy_master(case: CouplingCase, h: float, tolerance: float = 1e-9, load_fmu:
 
 
 def libcosim_available() -> bool:
-    try:
-        import libcosimpy  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    import importlib.util
+
+    return importlib.util.find_spec("libcosimpy") is not None
 
 
 def libcosim_master(case: CouplingCase, h: float, load_fmu: str | Path | None = None,

@@ -24,6 +24,7 @@ from typing import Any, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
+from deasim import seed_equations as eq
 from deasim.actuator import Actuator, FMUError
 from deasim.profiles import MotionProfile, VoltageProfile
 
@@ -32,7 +33,6 @@ FILM_KEYS = ("ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2",
 # fitted too when a file has a current column i_B (log-parametrised, positive)
 ELEC_KEYS = ("film.eps_r", "elec.R_E", "elec.R_L")
 ELEC_BOUNDS = (np.log([1.0, 1.0, 1e6]), np.log([100.0, 1e9, 1e16]))
-EPS0 = 8.8541878128e-12
 
 
 @dataclass
@@ -160,19 +160,15 @@ def elastic_fit(m: Measurement, geom: dict[str, float], starts: int = 6, seed: i
     end = k0 + int(np.argmax(m.x[k0:k1 + 1]))
     sel = slice(k0, end + 1)
     x, F, V = m.x[sel], m.F[sel], m.V[sel]
-    lam = x / geom["film.x_ref"]
-    lp = geom["film.lambda_p"]
-    area = geom["film.z_ref"] * geom["film.y_ref"] / lam
-    eps = EPS0 * geom["film.eps_r"]
-    k = geom["elec.R_L"] / (geom["elec.R_E"] + geom["elec.R_L"])
-    z = geom["film.z_ref"] / (lam * lp)
-    F_em = -eps * (k * V / z) ** 2 * area  # quasi-static charge
+    lam = eq.stretch(x, geom)
+    area = eq.force_from_stress(x, 1.0, geom)  # z'y'/lambda (eq. 23)
+    F_em = eq.maxwell_force(eq.quasi_static_charge(x, V, geom), x, geom)  # eq. (7), quasi-static charge
     target = (F - F_em) / area  # the elastic stress the ramp is taken to show
+    ogden = dict(geom)
 
     def resid(w: np.ndarray) -> np.ndarray:
-        mu1, a1, mu2, a2 = np.exp(w)
-        s = mu1 * (lam**a1 - (lam * lp) ** -a1) + mu2 * (lam**a2 - (lam * lp) ** -a2)
-        return (s - target) / np.ptp(target)
+        ogden.update(zip(("ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2"), np.exp(w)))
+        return (eq.ogden_stress(lam, ogden) - target) / np.ptp(target)
 
     rng = np.random.default_rng(seed)
     best = None

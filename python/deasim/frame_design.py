@@ -25,47 +25,19 @@ from typing import Any
 import numpy as np
 from scipy.optimize import differential_evolution, linprog, minimize
 
+from deasim import seed_equations as eq
 from deasim.actuator import Actuator, ParamSource, Result, load_parameters
 from deasim.scenarios import MM, band_over, phase, work_cycle_profiles
 
 REACH_MARGIN = 0.5 * MM  # keep the stroke this far inside the linkage's reach (beta -> inf at its ends)
 K_MAX = 2.0  # N.m/rad, upper bound of a joint stiffness in the search
 
-# -- the frame in numpy (eqs. 26-38), vectorised over x ---------------------------
+# -- the frame in numpy (eqs. 26-38), vectorised over x: deasim.seed_equations ---
 
-
-def frame_kinematics(r_c: float, r_r: float, x: np.ndarray) -> tuple[np.ndarray, ...]:
-    """theta_c, theta_r, beta_c, beta_r of eqs. (26) and (29)."""
-    cc = np.clip((x * x + r_c * r_c - r_r * r_r) / (2 * x * r_c), -1.0, 1.0)
-    th_c = np.arccos(cc)
-    sc = np.sin(th_c)
-    th_r = np.arcsin(-r_c * sc / r_r)
-    xi = np.sqrt(r_r * r_r - r_c * r_c * sc * sc)
-    beta_c = 1.0 / (-r_c * r_c * sc * cc / xi - r_c * sc)
-    beta_r = -r_c * cc * beta_c / xi
-    return th_c, th_r, beta_c, beta_r
-
-
-def joint_deflections(r_c: float, r_r: float, r_s0: float, x: np.ndarray) -> np.ndarray:
-    """Rotations [th_c, th_c - th_r, th_r] from the undeflected frame (3 x n)."""
-    th_c, th_r, _, _ = frame_kinematics(r_c, r_r, x)
-    t0c, t0r, _, _ = frame_kinematics(r_c, r_r, np.array([r_s0]))
-    return np.vstack([th_c - t0c, (th_c - th_r) - (t0c - t0r), th_r - t0r])
-
-
-def stiffness_basis(r_c: float, r_r: float, r_s0: float, x: np.ndarray) -> np.ndarray:
-    """g_j(x) with F_s,spring(x) = sum_j K_j g_j(x) (eq. 38 split by joint), 3 x n."""
-    _, _, beta_c, beta_r = frame_kinematics(r_c, r_r, x)
-    d = joint_deflections(r_c, r_r, r_s0, x)
-    return np.vstack([2 * beta_c * d[0], 2 * (beta_c - beta_r) * d[1], 2 * beta_r * d[2]])
-
-
-def reach(r_c: float, r_r: float) -> tuple[float, float]:
-    """Slider positions the model holds for (as the FMU's frame_reach): the
-    triangle closes, and with a crank longer than the rod the slider stays
-    beyond the crank pin's foot (eq. 26's branch, xi > 0)."""
-    fold = math.sqrt(r_c * r_c - r_r * r_r) if r_c > r_r else 0.0
-    return max(abs(r_r - r_c), fold), r_r + r_c
+frame_kinematics = eq.frame_kinematics
+joint_deflections = eq.joint_deflections
+stiffness_basis = eq.stiffness_basis
+reach = eq.reach
 
 
 def reaches(r_c: float, r_r: float, x_lo: float, x_hi: float, margin: float = REACH_MARGIN) -> bool:

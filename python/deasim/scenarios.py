@@ -21,11 +21,8 @@ How the seed's tests start, as the scenarios define them:
 
 from __future__ import annotations
 
-import csv
 import math
 from collections import deque
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np

@@ -1,67 +1,36 @@
-"""A Python twin of the model: the seed's equations written again, straight
-from the paper, and integrated with scipy's solve_ivp.  It shares no code with
-the FMU (different formulation of the charge: q itself, not its deficit; the
-frame from pin positions; the Prony branches as in eq. 21-22), so it is a
-cross-check of the FMU as well as the baseline of the benchmark."""
+"""A Python twin of the model: deasim.seed_equations integrated with
+scipy's solve_ivp.  It shares no code with the FMU (another formulation of
+the charge: q itself, not its deficit; the frame from pin positions; the
+Prony branches as in eqs. 21-22), so it is a cross-check of the FMU as well
+as the baseline of the benchmark."""
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from deasim import seed_equations as eq
 from deasim.profiles import MotionProfile, VoltageProfile, evaluation_times
 
-EPS0 = 8.8541878128e-12
-
-
 class Twin:
+    """The model integrated by scipy: the charge q itself (eq. 4) and the
+    Prony branches as filters of d sigma_e / dt (eqs. 21-22), on the
+    equations of deasim.seed_equations."""
+
     def __init__(self, p: dict[str, Any]) -> None:
         self.p = p
-        self.eps = EPS0 * p["film.eps_r"]
-        self.lp, self.xr, self.yr, self.zr = p["film.lambda_p"], p["film.x_ref"], p["film.y_ref"], p["film.z_ref"]
         self.RE, self.RL = p["elec.R_E"], p["elec.R_L"]
-        self.mu = (p["ogden.mu1"], p["ogden.mu2"])
-        self.al = (p["ogden.alpha1"], p["ogden.alpha2"])
+        self.xr = p["film.x_ref"]
         self.c = (p["prony.c1"], p["prony.c2"])
         self.nu = (p["prony.nu1"], p["prony.nu2"])
 
-    # eq. (2): C = eps * area / thickness
     def C(self, x: float) -> float:
-        area = x * self.lp * self.yr
-        z = self.zr * self.xr / (x * self.lp)
-        return self.eps * area / z
+        return float(eq.capacitance(x, self.p))
 
-    # eq. (13)
     def sigma_e(self, x: float) -> float:
-        lam = x / self.xr
-        return sum(m * (lam**a - (lam * self.lp) ** -a) for m, a in zip(self.mu, self.al))
-
-    def frame_force(self, x: float, a: float) -> float:
-        """Virtual work of the joint springs, by a central difference of the
-        energy computed from the pin positions, plus inertia and gravity."""
-        p = self.p
-        if not p["frame.enabled"]:
-            return 0.0
-        rc, rr, rs0 = p["frame.r_c"], p["frame.r_r"], p["frame.r_s0"]
-        K = (p["frame.K1"], p["frame.K2"], p["frame.K3"])
-
-        def angles(rs: float) -> tuple[float, float, float]:
-            th_c = math.acos((rs * rs + rc * rc - rr * rr) / (2 * rs * rc))
-            px, py = rc * math.cos(th_c), rc * math.sin(th_c)
-            th_r = math.atan2(-py, rs - px)
-            return th_c, th_c - th_r, th_r
-
-        a0 = angles(rs0)
-
-        def energy(rs: float) -> float:
-            return sum(k * (u - u0) ** 2 for k, u, u0 in zip(K, angles(rs), a0))  # 2 halves x 1/2
-
-        h = 1e-7
-        dU = (-energy(x + 2 * h) + 8 * energy(x + h) - 8 * energy(x - h) + energy(x - 2 * h)) / (12 * h)
-        return dU + (p["frame.m_s"] + p["film.m_eq"]) * (a + p["g"])
+        return float(eq.ogden_stress(eq.stretch(x, self.p), self.p))
 
     def rhs(self, t: float, y: np.ndarray, seg: tuple[float, float, float, float], V: float) -> np.ndarray:
         t0, x0, v0, a0 = seg
@@ -71,10 +40,8 @@ class Twin:
         C = self.C(x)
         dq = V / self.RE - q / C * (1 / self.RE + 1 / self.RL)  # eq. (4)
         # eqs. (21)-(22): sigma_2i filters d(sigma_e)/dt; dsigma_e/dt by the chain rule
-        lam = x / self.xr
         v = v0 + a0 * tau
-        ke = sum(m * a * (lam ** (a - 1) + self.lp**-a * lam ** (-a - 1)) for m, a in zip(self.mu, self.al))
-        dse = ke * v / self.xr
+        dse = float(eq.ogden_stiffness(x / self.xr, self.p)) * v / self.xr
         return np.array([dq, self.c[0] * dse - self.nu[0] * s1, self.c[1] * dse - self.nu[1] * s2])
 
     def outputs(self, x: float, a: float, V: float, y: np.ndarray) -> dict[str, float]:
@@ -83,10 +50,9 @@ class Twin:
         se = self.sigma_e(x)
         c0 = 1 - self.c[0] - self.c[1]
         sigma = c0 * se + s1 + s2  # eqs. (20)-(21)
-        F_ve = self.zr * self.yr * self.xr / x * sigma  # eq. (23)
-        y_p = self.lp * self.yr
-        F_em = -self.xr * self.zr * q * q / (self.eps * self.lp * y_p * x**3)  # eq. (7)
-        F_s = self.frame_force(x, a)
+        F_ve = float(eq.force_from_stress(x, sigma, self.p))  # eq. (23)
+        F_em = float(eq.maxwell_force(q, x, self.p))  # eq. (7)
+        F_s = eq.frame_force(x, a, self.p)
         return {"q": q, "i_B": (V - q / C) / self.RE, "F_ve": F_ve, "F_em": F_em, "F_f": F_ve + F_em,
                 "F_s": F_s, "F_a": F_ve + F_em + F_s, "C_DE": C}
 

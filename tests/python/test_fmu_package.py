@@ -3,7 +3,6 @@ model description against the contract."""
 
 from __future__ import annotations
 
-import json
 import shutil
 import subprocess
 import sys

@@ -7,7 +7,6 @@ return."""
 
 from __future__ import annotations
 
-import json
 import math
 import subprocess
 import xml.etree.ElementTree as ET

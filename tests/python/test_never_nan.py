@@ -7,11 +7,9 @@ runs with switching inputs at any step size and tolerance."""
 from __future__ import annotations
 
 import ctypes
-import json
 import math
 import os
 import struct
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -3,7 +3,6 @@ agrees with the FMU."""
 
 from __future__ import annotations
 
-import json
 
 import numpy as np
 import pytest
