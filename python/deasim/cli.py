@@ -254,7 +254,12 @@ def cmd_design(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from deasim.sweep import describe, sweep
+    from deasim.sweep import describe, require_dask, sweep
+
+    try:
+        require_dask()
+    except ModuleNotFoundError as exc:
+        raise UsageError(str(exc)) from None
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}: allowed range is integers >= 1")
@@ -273,7 +278,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                    for a, b in zip(rows, one_rows) for k in a if k != "worker_pid")
         print(f"with 1 worker: {one:.2f} s; speed-up {one / wall:.2f} with "
               f"{args.workers or os.cpu_count()} workers; results identical: {same}")
-    print(f"results in {Path(args.out).resolve()}: results.csv, results.parquet, one figure per varied parameter")
+    print(f"results in {Path(args.out).resolve()}: results.csv, results.parquet (with pyarrow), "
+          "one figure per varied parameter")
     return 0
 
 

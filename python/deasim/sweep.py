@@ -201,9 +201,21 @@ def run_serial(spec: Spec, fmu: str | Path | None = None, progress: bool = False
 
 # -- Dask ----------------------------------------------------------------------------
 
+SWEEP_EXTRA_MISSING = ("deasim sweep runs on Dask, which is the `sweep` extra: "
+                       "pip install 'deasim[sweep]' (dask[distributed] and pyarrow)")
+
+
+def require_dask() -> None:
+    """A clear message, naming the extra, when Dask is not installed."""
+    import importlib.util
+
+    if importlib.util.find_spec("distributed") is None:
+        raise ModuleNotFoundError(SWEEP_EXTRA_MISSING)
+
+
 try:
     from distributed.diagnostics.plugin import WorkerPlugin
-except ImportError:  # pragma: no cover - dask is a dependency, but keep the serial path importable
+except ImportError:  # without the sweep extra: run_serial still works, run_dask says what to install
     WorkerPlugin = object  # type: ignore[misc, assignment]
 
 
@@ -242,6 +254,7 @@ def run_dask(spec: Spec, scheduler: str | None = None, workers: int | None = Non
     """The points as Dask tasks: on a local cluster of `workers` processes
     (default: one per core), or on the dask.distributed scheduler at the
     given address."""
+    require_dask()
     from distributed import Client, LocalCluster, as_completed
 
     fmu_path = Path(fmu) if fmu else default_fmu_path()
@@ -294,12 +307,12 @@ def write_results(spec: Spec, rows: list[dict[str, Any]], out: str | Path) -> li
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
-
+    except ImportError:
+        print("results.parquet skipped: pyarrow is not installed (pip install 'deasim[sweep]')")
+    else:
         table = pa.table({c: [r[c] for r in rows] for c in cols})
         pq.write_table(table, out / "results.parquet")
         paths.append(out / "results.parquet")
-    except ImportError:
-        pass
     paths += figures(spec, rows, out)
     (out / "spec.json").write_text(json.dumps(spec.__dict__, indent=2) + "\n")
     return paths
