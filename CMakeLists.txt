@@ -116,7 +116,7 @@ add_fmu(LoadSpringDamper spring_binding.h fmu_src/spring_binding.c)
 
 # C unit tests of each subsystem, run by ctest.
 enable_testing()
-foreach(t film_electrical film_qlv frame dea_model)
+foreach(t film_electrical film_qlv frame dea_model load_model)
   add_executable(test_${t} tests/c/test_${t}.c)
   target_link_libraries(test_${t} PRIVATE dea_physics)
   target_include_directories(test_${t} PRIVATE tests/c)

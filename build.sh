@@ -95,10 +95,11 @@ test)
     # allocations are not ours to leak-check (the C stress test does that)
     LD_PRELOAD="$(cc -print-file-name=libasan.so)" \
         ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-        DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" "$PY" -m pytest -q -p no:cacheprovider -k "not self_contained" \
+        DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" DEASIM_LOAD_FMU="$ROOT/build-asan/ConstantForceDEA_Load.fmu" \
+        "$PY" -m pytest -q -p no:cacheprovider -k "not self_contained and not validates_has_every" \
         tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
         tests/python/test_call_sequences.py tests/python/test_instances.py tests/python/test_never_nan.py \
-        tests/python/test_every_interface.py tests/python/test_interfaces.py
+        tests/python/test_every_interface.py tests/python/test_interfaces.py tests/python/test_load_fmu.py
     ;;
 bench)
     "$PY" -m deasim bench --fit

@@ -299,9 +299,8 @@ int load_event(const LoadModel *m, const LoadInputs *in, double x_tol, double y[
     if (ref->contact == CONTACT_CLAMPED) return 0;
     if (ref->contact == CONTACT_MIN || ref->contact == CONTACT_MAX) {
         /* release when the stop would have to pull */
-        if (presses(ref->contact, holding_force(m, in, ref, y, ref->contact)) ||
-            holding_force(m, in, ref, y, ref->contact) == 0.0)
-            return 0;
+        const double F_hold = holding_force(m, in, ref, y, ref->contact);
+        if (presses(ref->contact, F_hold) || F_hold == 0.0) return 0;
         ref->contact = CONTACT_NONE;
         y[LS_V] = 0.0;
         return 1;
@@ -310,6 +309,8 @@ int load_event(const LoadModel *m, const LoadInputs *in, double x_tol, double y[
     if (x <= m->x_min + x_tol && v <= 0.0) side = CONTACT_MIN;
     else if (x >= m->x_max - x_tol && v >= 0.0) side = CONTACT_MAX;
     if (side == CONTACT_NONE) return 0;
+    /* at rest on the stop and pulled away from it: nothing happens */
+    if (v == 0.0 && !presses(side, holding_force(m, in, ref, y, side))) return 0;
     /* the impact: v+ = -e v-, the kinetic energy lost kept in E_impact */
     const double v_out = -m->e * v;
     y[LS_EIMP] += 0.5 * m->mass * (v * v - v_out * v_out);
