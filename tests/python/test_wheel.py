@@ -58,6 +58,9 @@ with Actuator(**{"elec.R_E": 2e5}) as act:
     res = act.run(motion, VoltageProfile(0.0).set(0.0, 6000.0), dt=0.05)
 with LoadActuator(**{"load.k": 100.0, "load.x0": 0.033}) as load:
     free = load.run(1.0, voltage=6000.0, dt=1e-3)
+import matplotlib.pyplot as plt
+plt.plot(res["x"] * 1e3, res["F_a"])
+plt.savefig("script.png")
 print("F_a", res["F_a"][-1], "x", free["x"][-1], act.fmu_path)
 assert "site-packages" in str(act.fmu_path)
 """
@@ -90,7 +93,7 @@ def test_the_wheel_installs_in_a_fresh_venv_and_works_from_an_empty_folder(tmp_p
     assert "claims hold" in r.stdout and list((work / "out" / "demo").glob("*.png"))
     r = run(str(py), "-c", SCRIPT)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.startswith("F_a")
+    assert r.stdout.startswith("F_a") and (work / "script.png").stat().st_size > 10_000
     # the FMU override, and a missing one named
     own = work / "mine.fmu"
     own.write_bytes((REPO / "build" / "ConstantForceDEA.fmu").read_bytes())
