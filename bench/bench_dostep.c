@@ -31,7 +31,7 @@ static void quiet_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Stat
     (void)env, (void)name, (void)status, (void)category, (void)message;
 }
 
-/* The work cycle of deasim.scenarios.work_cycle_profiles: 4 kV stepped on at
+/* The work cycle of deasim.scenarios.work_cycle_profiles: 6 kV stepped on at
  * t = 0, opening 14 -> 36 mm with a trapezoidal velocity (0.8 mm/s peak,
  * 0.5 s ramps), 0 V and closing back the same way. */
 typedef struct {
@@ -64,7 +64,7 @@ static void cycle_state(const Cycle *c, double t, double *x, double *v, double *
         p = c->dist, vel = 0.0, ac = 0.0;
     }
     *x = start + s * p, *v = s * vel, *a = s * ac;
-    *V = closing ? 0.0 : 4000.0;
+    *V = closing ? 0.0 : 6000.0;
 }
 
 static double now_ns(void)
@@ -171,7 +171,7 @@ int main(int argc, char **argv)
     Api api = {fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2SetReal,
                fmi2GetReal, fmi2GetInteger, fmi2SetInteger, fmi2DoStep, fmi2Reset};
     const Cycle cyc = make_cycle(0.8e-3);
-    printf("fmi2DoStep on the default work cycle (%.0f s, 4 kV, 14-36 mm, 0.8 mm/s), tolerance %g, "
+    printf("fmi2DoStep on the default work cycle (%.0f s, 6 kV, 14-36 mm, 0.8 mm/s), tolerance %g, "
            "max order %d, median of %d runs\n", 2.0 * cyc.t_move, tol, max_order, repeats);
     printf("%10s %12s %10s %10s %10s %12s %12s %12s\n", "step (s)", "doSteps", "ns/step", "min ns",
            "max ns", "cvode/step", "rhs/step", "jac/step");
