@@ -12,15 +12,12 @@
 
 /* ---- which calls each interface allows in which mode (FMI 2.0, 4.2.4 and 3.2.3) ---- */
 
-#define CS (1 << 8)
-#define ME (1 << 9)
-#define BOTH (CS | ME)
+#define CS INST_CS
+#define ME INST_ME
+#define BOTH INST_BOTH
 #define ALL_MODES MODE_ANY
 
-typedef struct {
-    int interfaces; /* CS, ME or BOTH */
-    int modes;
-} Allowed;
+typedef InstAllowed Allowed;
 
 static const Allowed A_SETUP = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_ENTER_INIT = {BOTH, MODE_INSTANTIATED};
@@ -39,35 +36,12 @@ static const Allowed A_CONTINUOUS = {ME, MODE_EVENT};
 static const Allowed A_COMPLETED_STEP = {ME, MODE_CONTINUOUS};
 static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
 
-static const char *mode_text(InstMode m)
-{
-    switch (m) {
-    case MODE_INSTANTIATED: return "instantiated";
-    case MODE_INIT: return "initialization mode";
-    case MODE_STEP_COMPLETE: return "step complete";
-    case MODE_STEP_FAILED: return "step failed";
-    case MODE_EVENT: return "event mode";
-    case MODE_CONTINUOUS: return "continuous-time mode";
-    case MODE_TERMINATED: return "terminated";
-    default: return "unknown";
-    }
-}
+/* FMI 2's names of the modes are the core's */
+static const char *mode_text(InstMode m) { return inst_mode_name(m); }
 
 /* Every function starts here: a NULL instance, a function of the other
  * interface or a call in the wrong mode is refused with a message. */
-static int allowed(Instance *c, const char *fn, Allowed a)
-{
-    if (!c) return 0;
-    const int cs = inst_kind(c) == KIND_CO_SIMULATION;
-    if (!(a.interfaces & (cs ? CS : ME))) {
-        inst_log_error(c, "%s belongs to %s; this instance was instantiated for %s only", fn,
-                       cs ? "Model Exchange" : "Co-Simulation", cs ? "Co-Simulation" : "Model Exchange");
-        return 0;
-    }
-    if (inst_mode(c) & a.modes) return 1;
-    inst_log_error(c, "%s is not allowed in mode '%s'", fn, mode_text(inst_mode(c)));
-    return 0;
-}
+static int allowed(Instance *c, const char *fn, Allowed a) { return inst_allowed(c, fn, a, "mode", mode_text); }
 
 #define CHECK(fn, a)                                        \
     Instance *c = (Instance *)component;                    \

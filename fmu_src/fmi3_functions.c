@@ -11,14 +11,11 @@
 
 #include "instance.h"
 
-#define CS (1 << 8)
-#define ME (1 << 9)
-#define BOTH (CS | ME)
+#define CS INST_CS
+#define ME INST_ME
+#define BOTH INST_BOTH
 
-typedef struct {
-    int interfaces;
-    int modes;
-} Allowed;
+typedef InstAllowed Allowed;
 
 /* FMI 3.0, 3.2.5 and 4.2.7: which calls each interface allows in which mode */
 static const Allowed A_ANY = {BOTH, MODE_ANY};
@@ -51,19 +48,7 @@ static const char *mode_text(InstMode m)
     }
 }
 
-static int allowed(Instance *c, const char *fn, Allowed a)
-{
-    if (!c) return 0;
-    const int cs = inst_kind(c) == KIND_CO_SIMULATION;
-    if (!(a.interfaces & (cs ? CS : ME))) {
-        inst_log_error(c, "%s belongs to %s; this instance was instantiated for %s only", fn,
-                       cs ? "Model Exchange" : "Co-Simulation", cs ? "Co-Simulation" : "Model Exchange");
-        return 0;
-    }
-    if (inst_mode(c) & a.modes) return 1;
-    inst_log_error(c, "%s is not allowed in the state '%s'", fn, mode_text(inst_mode(c)));
-    return 0;
-}
+static int allowed(Instance *c, const char *fn, Allowed a) { return inst_allowed(c, fn, a, "the state", mode_text); }
 
 #define CHECK(fn, a)                         \
     Instance *c = (Instance *)instance;      \

@@ -119,6 +119,27 @@ static void put_base_unit(FILE *f, const UnitInfo *u)
     fputs("/>\n", f);
 }
 
+/* The parts both standards write alike. */
+static void put_unit_definitions(FILE *f)
+{
+    fprintf(f, "  <UnitDefinitions>\n");
+    for (size_t u = 0; u < NUNITS; ++u) {
+        fprintf(f, "    <Unit name=\"%s\">\n", UNITS[u].name);
+        put_base_unit(f, &UNITS[u]);
+        fprintf(f, "    </Unit>\n");
+    }
+}
+
+static void put_log_categories_and_experiment(FILE *f)
+{
+    fprintf(f, "  <LogCategories>\n");
+    for (size_t k = 0; k < NLOGS; ++k)
+        fprintf(f, "    <Category name=\"%s\" description=\"%s\"/>\n", LOGS[k].name, LOGS[k].description);
+    fprintf(f, "  </LogCategories>\n");
+    fprintf(f, "  <DefaultExperiment startTime=\"%g\" stopTime=\"%g\" tolerance=\"%g\" stepSize=\"%g\"/>\n",
+            MODEL_DEFAULT_START, MODEL_DEFAULT_STOP, MODEL_DEFAULT_TOLERANCE, MODEL_DEFAULT_STEP);
+}
+
 static int is_unknown_output(const VarInfo *v) { return v->causality == VC_OUTPUT; }
 static int is_state(const VarInfo *v)
 {
@@ -189,24 +210,15 @@ static int write_fmi2(FILE *f, const char *tok)
             MODEL_VERSION, MODEL_NEVENT_INDICATORS);
     fmi2_capabilities(f, "ModelExchange");
     fmi2_capabilities(f, "CoSimulation");
-    fprintf(f, "  <UnitDefinitions>\n");
-    for (size_t u = 0; u < NUNITS; ++u) {
-        fprintf(f, "    <Unit name=\"%s\">\n", UNITS[u].name);
-        put_base_unit(f, &UNITS[u]);
-        fprintf(f, "    </Unit>\n");
-    }
+    put_unit_definitions(f);
     fprintf(f, "  </UnitDefinitions>\n  <TypeDefinitions>\n");
     for (size_t u = 0; u < NUNITS; ++u) {
         char tname[64];
         type_for_unit(UNITS[u].name, tname, sizeof tname);
         fprintf(f, "    <SimpleType name=\"%s\">\n      <Real unit=\"%s\"/>\n    </SimpleType>\n", tname, UNITS[u].name);
     }
-    fprintf(f, "  </TypeDefinitions>\n  <LogCategories>\n");
-    for (size_t k = 0; k < NLOGS; ++k)
-        fprintf(f, "    <Category name=\"%s\" description=\"%s\"/>\n", LOGS[k].name, LOGS[k].description);
-    fprintf(f, "  </LogCategories>\n");
-    fprintf(f, "  <DefaultExperiment startTime=\"%g\" stopTime=\"%g\" tolerance=\"%g\" stepSize=\"%g\"/>\n",
-            MODEL_DEFAULT_START, MODEL_DEFAULT_STOP, MODEL_DEFAULT_TOLERANCE, MODEL_DEFAULT_STEP);
+    fprintf(f, "  </TypeDefinitions>\n");
+    put_log_categories_and_experiment(f);
     fprintf(f, "  <ModelVariables>\n");
     for (size_t i = 0; i < NVARS; ++i) {
         const VarInfo *v = &VARS[i];
@@ -307,24 +319,15 @@ static int write_fmi3(FILE *f, const char *tok)
             MODEL_VERSION);
     fmi3_capabilities(f, "ModelExchange");
     fmi3_capabilities(f, "CoSimulation");
-    fprintf(f, "  <UnitDefinitions>\n");
-    for (size_t u = 0; u < NUNITS; ++u) {
-        fprintf(f, "    <Unit name=\"%s\">\n", UNITS[u].name);
-        put_base_unit(f, &UNITS[u]);
-        fprintf(f, "    </Unit>\n");
-    }
+    put_unit_definitions(f);
     fprintf(f, "  </UnitDefinitions>\n  <TypeDefinitions>\n");
     for (size_t u = 0; u < NUNITS; ++u) {
         char tname[64];
         type_for_unit(UNITS[u].name, tname, sizeof tname);
         fprintf(f, "    <Float64Type name=\"%s\" unit=\"%s\"/>\n", tname, UNITS[u].name);
     }
-    fprintf(f, "  </TypeDefinitions>\n  <LogCategories>\n");
-    for (size_t k = 0; k < NLOGS; ++k)
-        fprintf(f, "    <Category name=\"%s\" description=\"%s\"/>\n", LOGS[k].name, LOGS[k].description);
-    fprintf(f, "  </LogCategories>\n");
-    fprintf(f, "  <DefaultExperiment startTime=\"%g\" stopTime=\"%g\" tolerance=\"%g\" stepSize=\"%g\"/>\n",
-            MODEL_DEFAULT_START, MODEL_DEFAULT_STOP, MODEL_DEFAULT_TOLERANCE, MODEL_DEFAULT_STEP);
+    fprintf(f, "  </TypeDefinitions>\n");
+    put_log_categories_and_experiment(f);
     fprintf(f, "  <ModelVariables>\n");
     fprintf(f, "    <Float64 name=\"time\" valueReference=\"%u\" causality=\"independent\" variability=\"continuous\""
                " declaredType=\"Type_s\" description=\"Simulation time\"/>\n",

@@ -87,6 +87,20 @@ void inst_log_error(Instance *c, const char *fmt, ...)
 }
 
 InstMode inst_mode(const Instance *c) { return (InstMode)c->s.mode; }
+
+int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, const char *(*mode_text)(InstMode))
+{
+    if (!c) return 0;
+    const int cs = c->s.kind == KIND_CO_SIMULATION;
+    if (!(a.interfaces & (cs ? INST_CS : INST_ME))) {
+        inst_log_error(c, "%s belongs to %s; this instance was instantiated for %s only", fn,
+                       cs ? "Model Exchange" : "Co-Simulation", cs ? "Co-Simulation" : "Model Exchange");
+        return 0;
+    }
+    if (c->s.mode & a.modes) return 1;
+    inst_log_error(c, "%s is not allowed in %s '%s'", fn, where, mode_text((InstMode)c->s.mode));
+    return 0;
+}
 InstKind inst_kind(const Instance *c) { return (InstKind)c->s.kind; }
 
 /* ---- variables -------------------------------------------------------------- */
@@ -598,7 +612,7 @@ InstStatus inst_get_bool(Instance *c, const char *fn, const unsigned vr[], size_
     return get_int_like(c, fn, VT_BOOLEAN, vr, n, value);
 }
 
-static const char *mode_name(int mode)
+const char *inst_mode_name(InstMode mode)
 {
     switch (mode) {
     case MODE_INSTANTIATED: return "instantiated";
@@ -623,11 +637,11 @@ static int settable(Instance *c, const char *fn, const VarInfo *v)
     }
     if (v->causality == VC_PARAMETER && !(c->s.mode & (MODE_INSTANTIATED | MODE_INIT))) {
         LOG_ERR(c, "%s: parameter %s has variability fixed: it can be set only before the initialization mode "
-                   "ends (mode is '%s')", fn, v->name, mode_name(c->s.mode));
+                   "ends (mode is '%s')", fn, v->name, inst_mode_name((InstMode)c->s.mode));
         return 0;
     }
     if (v->causality == VC_INPUT && (c->s.mode & MODE_TERMINATED)) {
-        LOG_ERR(c, "%s: input %s cannot be set in mode '%s'", fn, v->name, mode_name(c->s.mode));
+        LOG_ERR(c, "%s: input %s cannot be set in mode '%s'", fn, v->name, inst_mode_name((InstMode)c->s.mode));
         return 0;
     }
     return 1;
@@ -1202,7 +1216,7 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
                         c->s.kind == KIND_CO_SIMULATION ? "Co-Simulation" : "Model Exchange"), -1;
     const int cs_modes = MODE_STEP_COMPLETE | MODE_STEP_FAILED, me_modes = MODE_EVENT | MODE_CONTINUOUS;
     if ((s->kind == KIND_CO_SIMULATION && (s->mode & me_modes)) || (s->kind == KIND_MODEL_EXCHANGE && (s->mode & cs_modes)))
-        return snprintf(msg, len, "mode '%s' does not belong to its interface", mode_name(s->mode)), -1;
+        return snprintf(msg, len, "mode '%s' does not belong to its interface", inst_mode_name((InstMode)s->mode)), -1;
     const int flags[] = {s->stop_time_defined, s->outputs_dirty, s->stale_warned, s->restart_pending, s->terminated};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; ++i)
         if (!is_flag(flags[i])) return snprintf(msg, len, "flag %zu = %d is neither false nor true", i, flags[i]), -1;

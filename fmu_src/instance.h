@@ -85,6 +85,22 @@ void inst_log_error(Instance *c, const char *fmt, ...)
 #endif
     ;
 InstMode inst_mode(const Instance *c);
+/* The FMI 2 names of the modes, as the core's messages use them. */
+const char *inst_mode_name(InstMode m);
+
+/* Which calls a standard allows: the interfaces (bits) and the modes. */
+#define INST_CS (1 << 8)
+#define INST_ME (1 << 9)
+#define INST_BOTH (INST_CS | INST_ME)
+typedef struct {
+    int interfaces; /* INST_CS, INST_ME or INST_BOTH */
+    int modes;
+} InstAllowed;
+/* Whether function fn is allowed now by the shim's table entry a; if not,
+ * logs why (the other interface's function, or "fn is not allowed in
+ * <where> '<mode_text(mode)>'" in the standard's own words) and returns 0.
+ * NULL instances are refused silently. */
+int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, const char *(*mode_text)(InstMode));
 InstKind inst_kind(const Instance *c);
 
 InstStatus inst_set_debug_logging(Instance *c, const char *fn, int on, size_t n, const char *const categories[]);

@@ -309,14 +309,16 @@ int load_event(const LoadModel *m, const LoadInputs *in, double x_tol, double y[
     if (x <= m->x_min + x_tol && v <= 0.0) side = CONTACT_MIN;
     else if (x >= m->x_max - x_tol && v >= 0.0) side = CONTACT_MAX;
     if (side == CONTACT_NONE) return 0;
+    /* the force that would hold it at rest on that stop (it depends on
+     * neither the velocity nor the impact's loss) */
+    const double F_hold = holding_force(m, in, ref, y, side);
     /* at rest on the stop and pulled away from it: nothing happens */
-    if (v == 0.0 && !presses(side, holding_force(m, in, ref, y, side))) return 0;
+    if (v == 0.0 && !presses(side, F_hold)) return 0;
     /* the impact: v+ = -e v-, the kinetic energy lost kept in E_impact */
     const double v_out = -m->e * v;
     y[LS_EIMP] += 0.5 * m->mass * (v * v - v_out * v_out);
     y[LS_X] = side == CONTACT_MIN ? m->x_min : m->x_max;
     y[LS_V] = v_out;
-    const double F_hold = holding_force(m, in, ref, y, side);
     if (presses(side, F_hold)) {
         /* the bounce rises v+^2 / (2 a) against the deceleration a that
          * presses it back: lower than the tolerance, it comes to rest */
