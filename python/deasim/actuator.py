@@ -134,10 +134,13 @@ class Actuator(ParameterSet):
                 raise ValueError(f"unknown output {n!r}; outputs are {', '.join(self.outputs)}")
         tol = tolerance or self.tolerance
         eval_t = evaluation_times(grid, breaks, dt)
+        steps = step_inputs(motion, voltage, eval_t[:-1])
+        table = np.empty((len(grid), 5 + len(out_names)))
+        table[:, :5] = input_columns(motion, voltage, grid, steps)
         if self.interface == "me":
-            table = self._run_model_exchange(motion, voltage, grid, eval_t, out_names, tol)
+            table[:, 5:] = self._run_model_exchange(motion, voltage, grid, eval_t, steps, out_names, tol)
         else:
-            table = self._run_co_simulation(motion, voltage, grid, eval_t, out_names, tol, progress)
+            table[:, 5:] = self._run_co_simulation(motion, voltage, grid, steps, out_names, tol, progress)
         self.runs += 1
         names = ("time",) + INPUTS + out_names
         data = np.rec.fromarrays(table.T, names=list(names))
@@ -147,7 +150,8 @@ class Actuator(ParameterSet):
                                                  "interface": self.interface})
 
     def _run_co_simulation(self, motion: MotionProfile, voltage: VoltageProfile, grid: np.ndarray,
-                           eval_t: np.ndarray, out_names: tuple[str, ...], tol: float, progress: bool) -> np.ndarray:
+                           steps: np.ndarray, out_names: tuple[str, ...], tol: float, progress: bool) -> np.ndarray:
+        """The outputs at every grid point, stepping the FMU with steps[k] over [grid[k], grid[k + 1]]."""
         inst = self._instance
         assert inst is not None
         inst.messages.clear()
@@ -157,13 +161,12 @@ class Actuator(ParameterSet):
         # before t0 the platform rests at the profile's start and the source
         # gives its initial level: the first step then applies state(t0), so a
         # jump or a voltage switch at t0 is a real step
-        x, v, a = motion.x_start, 0.0, 0.0
-        inst.initialize(tol, float(grid[0]), self.params, dict(zip(INPUTS, (voltage.initial, x, v, a))))
+        inst.initialize(tol, float(grid[0]), self.params,
+                        dict(zip(INPUTS, (voltage.initial, motion.x_start, 0.0, 0.0))))
         set_inputs = inst.reals_setter(INPUTS)
         get_outputs = inst.reals_getter(out_names)
-        table = np.empty((len(grid), 5 + len(out_names)))
-        table[0, :5] = (grid[0], voltage.initial, x, v, a)
-        table[0, 5:] = get_outputs()
+        outputs = np.empty((len(grid), len(out_names)))
+        outputs[0] = get_outputs()
 
         bar = None
         if progress:
@@ -173,23 +176,20 @@ class Actuator(ParameterSet):
         do_step = inst.do_step
         try:
             for k in range(len(grid) - 1):
-                t, h = float(grid[k]), float(grid[k + 1] - grid[k])
-                x, v, a = motion.state(float(eval_t[k]))
-                V = voltage.value(float(eval_t[k]))
-                set_inputs((V, x, v, a))
-                do_step(t, h)
-                table[k + 1, :5] = (float(grid[k + 1]), V, x + h * (v + 0.5 * a * h), v + a * h, a)
-                table[k + 1, 5:] = get_outputs()
+                set_inputs(steps[k])
+                do_step(float(grid[k]), float(grid[k + 1] - grid[k]))
+                outputs[k + 1] = get_outputs()
                 if bar is not None and k % 200 == 0:
                     bar.update(min(200, len(grid) - 1 - bar.n))
         finally:
             if bar is not None:
                 bar.close()
             self._last_warnings = [m for s, _, m in inst.messages if s == 1]
-        return table
+        return outputs
 
     def _run_model_exchange(self, motion: MotionProfile, voltage: VoltageProfile, grid: np.ndarray,
-                            eval_t: np.ndarray, out_names: tuple[str, ...], tol: float) -> np.ndarray:
+                            eval_t: np.ndarray, steps: np.ndarray, out_names: tuple[str, ...],
+                            tol: float) -> np.ndarray:
         """The ME interface under deasim's ME master (fmpy's CVODE): the inputs
         set at each communication point as a Co-Simulation run sets them, an
         event where a profile has a breakpoint."""
@@ -198,22 +198,12 @@ class Actuator(ParameterSet):
         breaks = set(motion.breakpoints() + voltage.breakpoints())
 
         def inputs_at(k: int) -> InputPoint:
-            te = float(eval_t[k])
-            return InputPoint((voltage.value(te), *motion.state(te)), event=te in breaks)
+            return InputPoint(tuple(float(u) for u in steps[k]), event=float(eval_t[k]) in breaks)
 
         outputs, self._last_warnings = run_model_exchange(
             self.fmu_path, self.params, tol, grid, INPUTS, (voltage.initial, motion.x_start, 0.0, 0.0), inputs_at,
             out_names)
-        table = np.empty((len(grid), 5 + len(out_names)))
-        # the input columns exactly as a Co-Simulation run reports them
-        table[0, :5] = (grid[0], voltage.initial, motion.x_start, 0.0, 0.0)
-        for k in range(len(grid) - 1):
-            h = float(grid[k + 1] - grid[k])
-            x, v, a = motion.state(float(eval_t[k]))
-            table[k + 1, :5] = (float(grid[k + 1]), voltage.value(float(eval_t[k])), x + h * (v + 0.5 * a * h),
-                                v + a * h, a)
-        table[:, 5:] = outputs
-        return table
+        return outputs
 
     def input_table(self, motion: MotionProfile, voltage: VoltageProfile | None = None, dt: float = 0.01,
                     t_end: float | None = None) -> np.ndarray:
@@ -258,3 +248,24 @@ class Actuator(ParameterSet):
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def step_inputs(motion: MotionProfile, voltage: VoltageProfile, eval_t: np.ndarray) -> np.ndarray:
+    """(V_B, x, v, a) set for each communication step, the profiles at its evaluation time."""
+    return np.array([(voltage.value(float(te)), *motion.state(float(te))) for te in eval_t]).reshape(-1, 4)
+
+
+def input_columns(motion: MotionProfile, voltage: VoltageProfile, grid: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """time, V_B, x, v, a as a run reports them at each grid point: the
+    initial rest before the first step, then each step's trajectory
+    x + v h + a h^2 / 2 at its end (every interface alike)."""
+    cols = np.empty((len(grid), 5))
+    cols[:, 0] = grid
+    cols[0, 1:] = (voltage.initial, motion.x_start, 0.0, 0.0)
+    h = np.diff(grid)
+    V, x, v, a = steps.T
+    cols[1:, 1] = V
+    cols[1:, 2] = x + h * (v + 0.5 * a * h)
+    cols[1:, 3] = v + a * h
+    cols[1:, 4] = a
+    return cols

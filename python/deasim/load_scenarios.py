@@ -183,7 +183,9 @@ def position_control(act: LoadActuator, x_set: float = 25 * MM, F0: float = 1.5,
     wind-up).  The controller runs here, in Python, one FMU step per
     control period dt."""
     with act.overridden({"load.F0": F0, "load.c": c, "x_start": x_set}):
-        V0 = brentq(lambda V: quasi_static_force_at(act, V, x_set) - F0, 0.0, V_max, xtol=1e-6)
+        film = film_params(act)
+        with Actuator(tolerance=1e-9) as pos:
+            V0 = brentq(lambda V: quasi_static_force(V, x_set, film, pos) - F0, 0.0, V_max, xtol=1e-6)
         load = ForceProfile(0.0)
         for t, F in steps:
             load.set(t, F)
@@ -223,11 +225,6 @@ def position_control(act: LoadActuator, x_set: float = 25 * MM, F0: float = 1.5,
                "rms_error_um": float(np.sqrt(np.mean((r["x"] - r["x_set"]) ** 2))) / 1e-6,
                "voltage_range_V": [float(np.min(r["V_B"])), float(np.max(r["V_B"]))]}
     return ScenarioOutput("position-control", {"control": r}, summary)
-
-
-def quasi_static_force_at(act: LoadActuator, V: float, x: float) -> float:
-    with Actuator(tolerance=1e-9) as pos:
-        return quasi_static_force(V, x, film_params(act), pos)
 
 
 def _cosim(act: LoadActuator | None = None, **kwargs: Any) -> ScenarioOutput:

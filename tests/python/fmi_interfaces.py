@@ -10,6 +10,7 @@ reports fmi2Discard when the FMU refuses an evaluation."""
 from __future__ import annotations
 
 import ctypes
+import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 from typing import Any, Sequence
@@ -359,6 +360,14 @@ class Driver:
         st = self.call("fmi2GetRealStatus", ctypes.c_int(2), ctypes.byref(v))
         return st, v.value
 
+    def bool_status(self) -> tuple[int, bool]:
+        """fmi2Terminated (FMI 2 CS), or the last fmi3DoStep's terminateSimulation."""
+        if self.v3 or self.me:
+            return OK, self.terminated
+        v = ctypes.c_int()
+        st = self.call("fmi2GetBooleanStatus", ctypes.c_int(3), ctypes.byref(v))
+        return st, bool(v.value)
+
     def jacobian(self) -> np.ndarray:
         """d der(x) / d x of Model Exchange, column by column from the directional derivatives."""
         J = np.empty((self.nx, self.nx))
@@ -416,3 +425,32 @@ def binary_of(fmu_path: Path, interface: str, into: Path) -> Path:
         z.extractall(into)
     platform = "x86_64-linux" if interface.startswith("fmi3") else "linux64"
     return next((into / "binaries" / platform).glob("*.so"))
+
+
+def declared_dependencies(drv: Driver) -> dict[str, set[str]]:
+    """ModelStructure: FMI 2 (indices) or FMI 3 (value references) to names."""
+    with zipfile.ZipFile(drv.path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    out: dict[str, set[str]] = {}
+    if drv.v3:
+        by_vr = {v.valueReference: v.name for v in drv.md.modelVariables}
+        for tag in ("Output", "ContinuousStateDerivative"):
+            for u in root.find("ModelStructure").findall(tag):
+                kinds = u.get("dependenciesKind", "").split()
+                deps = [by_vr[int(i)] for i in u.get("dependencies", "").split()]
+                assert len(kinds) == len(deps) and set(kinds) <= {"dependent"}
+                out[by_vr[int(u.get("valueReference"))]] = set(deps)
+    else:
+        names = [v.get("name") for v in root.find("ModelVariables").findall("ScalarVariable")]
+        for tag in ("Outputs", "Derivatives"):
+            for u in root.find("ModelStructure").find(tag):
+                out[names[int(u.get("index")) - 1]] = {names[int(i) - 1] for i in u.get("dependencies", "").split()}
+    return out
+
+
+def value_of(drv: Driver, name: str) -> float:
+    if name.startswith("der("):
+        k = [d.name for d in drv.derivatives].index(name)
+        _, dx = drv._array("fmi2GetDerivatives", drv.nx)
+        return float(dx[k])
+    return drv.get(name)

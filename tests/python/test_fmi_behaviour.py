@@ -145,7 +145,7 @@ def test_get_and_set_state_reproduce_the_continued_run_bit_for_bit(raw):
     assert again == first
     # serialize, deserialize into a fresh instance of the same FMU
     blob = raw.serialize(state)
-    other = RawFMU(raw_path(raw))
+    other = RawFMU(raw.path)
     try:
         st, s2 = other.deserialize(blob)
         assert st == OK and other.set_state(s2) == OK
@@ -154,12 +154,6 @@ def test_get_and_set_state_reproduce_the_continued_run_bit_for_bit(raw):
     finally:
         other.free()
     assert raw.free_state(state) == OK and not state.value
-
-
-def raw_path(f: RawFMU):
-    from deasim.resources import default_fmu_path
-
-    return default_fmu_path()
 
 
 def test_damaged_truncated_or_foreign_blobs_are_refused(raw):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import model_reference as ref
+from deasim.resources import default_fmu_path
 from deasim import Actuator
 from deasim.frame_design import (bending_stress, coil_length_for, dimension_hinge, helical_hinge_stiffness,
                                  reach, simulate_with_frame, stiffness_basis, thrust_band)
@@ -40,7 +41,7 @@ def test_hinge_dimensioning_meets_the_stiffness_and_says_why_it_fails():
 
 def test_stiffness_basis_is_the_fmus_frame_force():
     r_c, r_r, r_s0, K = 0.045, 0.058, 0.095, (0.03, 0.004, 0.2)
-    f = RawFMU(__import__("deasim").default_fmu_path())
+    f = RawFMU(default_fmu_path())
     try:
         params = {"frame.r_c": r_c, "frame.r_r": r_r, "frame.r_s0": r_s0, "frame.K1": K[0], "frame.K2": K[1],
                   "frame.K3": K[2]}

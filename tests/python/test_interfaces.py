@@ -20,7 +20,8 @@ from fmpy.validation import validate_fmu
 
 from deasim import Actuator, MotionProfile, VoltageProfile
 from deasim.scenarios import ramp_hold_motion, work_cycle_profiles
-from fmi_interfaces import DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, fmu_for
+from fmi_interfaces import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for,
+                            value_of)
 from deasim.resources import default_parameters
 
 PARAMS = default_parameters()
@@ -204,27 +205,6 @@ def test_fmi3_co_simulation_equals_fmi2_bit_for_bit(fmu_path, fmu3):
 KNOWN_STEP = {"V_B": 1.0, "x": 1e-6, "v": 1e-6, "a": 1e-4}
 
 
-def declared_dependencies(drv: Driver) -> dict[str, set[str]]:
-    """ModelStructure: FMI 2 (indices) or FMI 3 (value references) to names."""
-    with zipfile.ZipFile(drv.path) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
-    out: dict[str, set[str]] = {}
-    if drv.v3:
-        by_vr = {v.valueReference: v.name for v in drv.md.modelVariables}
-        for tag in ("Output", "ContinuousStateDerivative"):
-            for u in root.find("ModelStructure").findall(tag):
-                kinds = u.get("dependenciesKind", "").split()
-                deps = [by_vr[int(i)] for i in u.get("dependencies", "").split()]
-                assert len(kinds) == len(deps) and set(kinds) <= {"dependent"}
-                out[by_vr[int(u.get("valueReference"))]] = set(deps)
-    else:
-        names = [v.get("name") for v in root.find("ModelVariables").findall("ScalarVariable")]
-        for tag in ("Outputs", "Derivatives"):
-            for u in root.find("ModelStructure").find(tag):
-                out[names[int(u.get("index")) - 1]] = {names[int(i) - 1] for i in u.get("dependencies", "").split()}
-    return out
-
-
 def point(drv: Driver, V: float = 4500.0) -> None:
     """An instance mid-run: moving, charged, the film relaxing, the frame deflected."""
     assert drv.init(inputs={"x": 0.018, "V_B": 0.0}) == OK
@@ -264,14 +244,6 @@ def central_difference(drv: Driver, unknown: str, known: str, state_index: int |
         vals.append(value_of(drv, unknown))
     drv.set_states(x)
     return (vals[0] - vals[1]) / (2 * h)
-
-
-def value_of(drv: Driver, name: str) -> float:
-    if name.startswith("der("):
-        k = [d.name for d in drv.derivatives].index(name)
-        _, dx = drv._array("fmi2GetDerivatives", drv.nx)
-        return float(dx[k])
-    return drv.get(name)
 
 
 @pytest.mark.parametrize("interface", INTERFACES)

@@ -9,8 +9,6 @@ Co-Simulation, directional derivatives and state round trips."""
 from __future__ import annotations
 
 import subprocess
-import zipfile
-import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -21,7 +19,7 @@ from scipy.optimize import brentq, curve_fit
 from deasim.load import ForceProfile, LoadActuator
 from deasim.model_exchange import InputPoint, run_model_exchange
 from deasim.profiles import VoltageProfile
-from fmi_interfaces import INTERFACES, OK, WARNING, Driver, binary_of, fmu_for
+from fmi_interfaces import INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for, value_of
 
 LOAD_ONLY = ("x_start", "load.m", "load.k", "load.x0", "load.c", "load.F0", "stop.x_min", "stop.x_max", "stop.e")
 FILM_OUTPUTS = ("F_a", "F_f", "F_ve", "F_em", "F_s", "q", "V_DE", "i_B", "C_DE", "lambda", "E_field")
@@ -306,23 +304,6 @@ def test_model_exchange_of_the_load_reproduces_co_simulation_with_impacts(load_f
     assert worst[name] <= 1e-5
 
 
-def declared(drv: Driver) -> dict[str, set[str]]:
-    with zipfile.ZipFile(drv.path) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
-    out: dict[str, set[str]] = {}
-    if drv.v3:
-        by_vr = {v.valueReference: v.name for v in drv.md.modelVariables}
-        for tag in ("Output", "ContinuousStateDerivative"):
-            for u in root.find("ModelStructure").findall(tag):
-                out[by_vr[int(u.get("valueReference"))]] = {by_vr[int(i)] for i in u.get("dependencies", "").split()}
-    else:
-        names = [v.get("name") for v in root.find("ModelVariables").findall("ScalarVariable")]
-        for tag in ("Outputs", "Derivatives"):
-            for u in root.find("ModelStructure").find(tag):
-                out[names[int(u.get("index")) - 1]] = {names[int(i) - 1] for i in u.get("dependencies", "").split()}
-    return out
-
-
 @pytest.mark.parametrize("interface", INTERFACES)
 def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_model_structure(load_fmu_path,
                                                                                                  interface):
@@ -336,7 +317,7 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
             assert drv.step(t, 0.01) in (OK, WARNING)
             t += 0.01
         assert abs(drv.get("v")) > 1e-4 and drv.get("F_stop") == 0.0
-        deps = declared(drv)
+        deps = declared_dependencies(drv)
         states = [d.derivative.name for d in drv.derivatives]
         knowns = ["V_B", "F_ext"] + (states if drv.me else [])
         real = {v.name for v in drv.md.modelVariables if v.type in ("Real", "Float64")}
@@ -354,7 +335,7 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
                     vals = []
                     for s in (1, -1):
                         drv.set_real({kn: base + s * h})
-                        vals.append(value(drv, u))
+                        vals.append(value_of(drv, u))
                     drv.set_real({kn: base})
                 else:
                     i = states.index(kn)
@@ -366,12 +347,12 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
                         xx = x0.copy()
                         xx[i] += s * h
                         drv.set_states(xx)
-                        vals.append(value(drv, u))
+                        vals.append(value_of(drv, u))
                     drv.set_states(x0)
                 fd = (vals[0] - vals[1]) / (2 * h)
                 scale = max(abs(fd), abs(analytic))
                 if kn not in deps[u]:
-                    assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(value(drv, u))), \
+                    assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(value_of(drv, u))), \
                         f"{u} depends on {kn} ({fd:.3g}) but ModelStructure does not say so"
                     continue
                 if scale == 0.0:
@@ -382,14 +363,6 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
         assert checked >= (90 if drv.me else 5)
     finally:
         drv.free()
-
-
-def value(drv: Driver, name: str) -> float:
-    if name.startswith("der("):
-        k = [d.name for d in drv.derivatives].index(name)
-        _, dx = drv._array("fmi2GetDerivatives", drv.nx)
-        return float(dx[k])
-    return drv.get(name)
 
 
 @pytest.mark.parametrize("interface", ["fmi2-cs", "fmi3-cs"])
