@@ -21,20 +21,13 @@ ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
     return (ModelInputs){tr->in.V_B, dea_trajectory_position(&d, t), dea_trajectory_velocity(&d, t), tr->in.a};
 }
 
-/* Whether two values are the same up to rounding: within CONTINUATION_ULPS
- * units in the last place of the magnitude they are computed from (a master
- * that interpolates a constant between table rows, or evaluates its profile
- * with another formula, lands a few ulps away). */
-#define CONTINUATION_ULPS 16.0
-static double rounding(double magnitude) { return CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
-
 int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now)
 {
     /* a V_B other than V_ref is exact (it drives the deficit through
      * (V_B - V_ref) / R_E) but makes the deficit as large as the charge
      * itself: an event re-expresses it, so that the current keeps the
      * solver's relative accuracy */
-    return fabs(now->V_B - ref->V_B) > rounding(fmax(fabs(now->V_B), fabs(ref->V_B)));
+    return !model_same_up_to_rounding(now->V_B, ref->V_B);
 }
 
 int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
@@ -48,23 +41,9 @@ int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs
     const double x_now = dea_trajectory_position(&p, t), v_now = dea_trajectory_velocity(&p, t);
     const double x_mag = fmax(fabs(x_now), fabs(p.x0) + fabs(p.v0 * tau) + fabs(0.5 * p.a0 * tau * tau));
     const double v_mag = fmax(fabs(v_now), fabs(p.v0) + fabs(p.a0 * tau));
-    return fabs(given->x - x_now) <= rounding(x_mag) + fabs(v_now) * tick &&
-           fabs(given->v - v_now) <= rounding(v_mag) + fabs(p.a0) * tick &&
-           fabs(given->a - p.a0) <= rounding(fmax(fabs(given->a), fabs(p.a0))) &&
-           fabs(given->V_B - p.V_B) <= rounding(fmax(fabs(given->V_B), fabs(p.V_B)));
-}
-
-/* |V_B| within the limit at positions up to x_max. */
-static int voltage_usable(const Model *m, double V_B, double x_max, char *msg, size_t len)
-{
-    const double limit = dea_voltage_limit(m, x_max);
-    if (fabs(V_B) <= limit) return 0;
-    snprintf(msg, len,
-             "input V_B = %s V is out of range: allowed range is [-%s, %s] V at x up to %s m (beyond it "
-             "the Maxwell force of eq. 7, the power V_B^2 / R_E or V_B^2 / R_L or the stored energy C V_B^2 / 2 "
-             "exceeds 2^1000)",
-             TXT_NUM(V_B), TXT_BOUND(limit), TXT_BOUND(limit), TXT_NUM(x_max));
-    return -1;
+    return fabs(given->x - x_now) <= model_rounding(x_mag) + fabs(v_now) * tick &&
+           fabs(given->v - v_now) <= model_rounding(v_mag) + fabs(p.a0) * tick &&
+           model_same_up_to_rounding(given->a, p.a0) && model_same_up_to_rounding(given->V_B, p.V_B);
 }
 
 int model_input_starts_trajectory(unsigned vr) { return vr != VR_V_B; }
@@ -100,7 +79,7 @@ int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t 
     if (!isfinite(in->v)) return snprintf(msg, len, "input v = %g m/s is not finite", in->v), -1;
     if (!isfinite(in->a)) return snprintf(msg, len, "input a = %g m/s2 is not finite", in->a), -1;
     if (dea_position_check(m, in->x, "input x", msg, len) != 0) return -1;
-    return voltage_usable(m, in->V_B, in->x, msg, len);
+    return dea_voltage_check(m, in->V_B, in->x, "at x up to", msg, len);
 }
 
 int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len)
@@ -110,7 +89,7 @@ int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_fro
     dea_trajectory_range(&d, t_from, t_to, &x_min, &x_max);
     if (dea_position_check(m, x_min, "x (smallest position within the step)", msg, len) != 0) return -1;
     if (dea_position_check(m, x_max, "x (largest position within the step)", msg, len) != 0) return -1;
-    return voltage_usable(m, tr->in.V_B, x_max, msg, len);
+    return dea_voltage_check(m, tr->in.V_B, x_max, "at x up to", msg, len);
 }
 
 void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_NSTATES], ModelReference *ref)

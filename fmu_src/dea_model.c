@@ -263,6 +263,17 @@ double dea_voltage_limit(const DeaModel *m, double x_max)
     return exp(0.5 * (ln_limit - ln_coef));
 }
 
+int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *where, char *msg, size_t msg_len)
+{
+    const double limit = dea_voltage_limit(m, x_max);
+    if (fabs(V_B) <= limit) return 0;
+    snprintf(msg, msg_len,
+             "input V_B = %s V is out of range: allowed range is [-%s, %s] V %s %s m (beyond it the Maxwell force of "
+             "eq. 7, the power V_B^2 / R_E or V_B^2 / R_L or the stored energy C V_B^2 / 2 exceeds 2^1000)",
+             TXT_NUM(V_B), TXT_BOUND(limit), TXT_BOUND(limit), where, TXT_NUM(x_max));
+    return -1;
+}
+
 static double elastic_stress(const DeaModel *m, double x)
 {
     return ogden_stress(&m->ogden, film_stretch(&m->geom, x), m->geom.lambda_p);

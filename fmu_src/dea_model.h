@@ -142,6 +142,9 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
  * C V_B^2 / 2 stay within
  * DEA_MAGNITUDE_LIMIT at positions up to x_max. */
 double dea_voltage_limit(const DeaModel *m, double x_max);
+/* |V_B| within that limit: 0, or -1 with a message giving the allowed range
+ * "... V <where> <x_max> m" (where: "at x up to", for instance). */
+int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *where, char *msg, size_t msg_len);
 
 /* Initial state at the inputs (contract: electrical steady state, film
  * relaxed or freshly stretched, energy integrals zero). */

@@ -16,17 +16,10 @@ ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
     return tr->in;
 }
 
-/* The same rounding rule as the first FMU: 16 ulps of the magnitude. */
-#define CONTINUATION_ULPS 16.0
-static int same_up_to_rounding(double a, double b)
-{
-    return fabs(a - b) <= CONTINUATION_ULPS * DBL_EPSILON * fmax(fabs(a), fabs(b));
-}
-
 int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
 {
     (void)t, (void)tick;
-    return same_up_to_rounding(given->V_B, tr->in.V_B) && same_up_to_rounding(given->F_ext, tr->in.F_ext);
+    return model_same_up_to_rounding(given->V_B, tr->in.V_B) && model_same_up_to_rounding(given->F_ext, tr->in.F_ext);
 }
 
 /* Both inputs are held: setting one takes effect on the running state. */
@@ -38,25 +31,13 @@ int model_input_starts_trajectory(unsigned vr)
 
 void model_inputs_as_set(ModelInputs *at, const ModelInputs *set) { *at = *set; }
 
-static int voltage_usable(const Model *m, double V_B, char *msg, size_t len)
-{
-    const double limit = dea_voltage_limit(&m->film, m->x_max);
-    if (fabs(V_B) <= limit) return 0;
-    snprintf(msg, len,
-             "input V_B = %s V is out of range: allowed range is [-%s, %s] V with the platform up to stop.x_max = "
-             "%s m (beyond it the Maxwell force of eq. 7, the power V_B^2 / R_E or V_B^2 / R_L or the stored energy "
-             "C V_B^2 / 2 exceeds 2^1000)",
-             TXT_NUM(V_B), TXT_BOUND(limit), TXT_BOUND(limit), TXT_NUM(m->x_max));
-    return -1;
-}
-
 int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t len)
 {
     if (!isfinite(in->V_B)) return snprintf(msg, len, "input V_B = %g V is not finite", in->V_B), -1;
     if (!(fabs(in->F_ext) <= DEA_MAGNITUDE_LIMIT))
         return snprintf(msg, len, "input F_ext = %g N is out of range: allowed range is [-2^1000, 2^1000] N", in->F_ext),
                -1;
-    return voltage_usable(m, in->V_B, msg, len);
+    return dea_voltage_check(&m->film, in->V_B, m->x_max, "with the platform up to stop.x_max =", msg, len);
 }
 
 int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len)
@@ -81,7 +62,7 @@ void model_reference_follow(ModelReference *ref, const ModelInputs *now) { (void
 
 int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now)
 {
-    return !same_up_to_rounding(now->V_B, ref->V_ref);
+    return !model_same_up_to_rounding(now->V_B, ref->V_ref);
 }
 
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)

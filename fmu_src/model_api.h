@@ -21,9 +21,24 @@
 #ifndef MODEL_API_H
 #define MODEL_API_H
 
+#include <float.h>
+#include <math.h>
 #include <stddef.h>
 
 #include MODEL_BINDING
+
+/* Inputs that differ only by rounding continue a step (the contract): two
+ * values are the same up to rounding within MODEL_CONTINUATION_ULPS units in
+ * the last place of the magnitude they are computed from (a master that
+ * interpolates a constant between table rows, or evaluates its profile with
+ * another formula, lands a few ulps away).  Every binding's
+ * model_inputs_continue uses this rule. */
+#define MODEL_CONTINUATION_ULPS 16.0
+static inline double model_rounding(double magnitude) { return MODEL_CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
+static inline int model_same_up_to_rounding(double a, double b)
+{
+    return fabs(a - b) <= model_rounding(fmax(fabs(a), fabs(b)));
+}
 
 /* The inputs as set at the instant t0 (on the FMU's clock). */
 typedef struct {
