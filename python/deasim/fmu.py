@@ -65,12 +65,7 @@ class CoSimInstance:
         self.fmi_version = int(self.model_description.fmiVersion.split(".")[0])
         if self.model_description.coSimulation is None:
             raise ValueError(f"{path} has no Co-Simulation interface")
-        self.variables: dict[str, Variable] = {}
-        for v in self.model_description.modelVariables:
-            unit = v.unit or (v.declaredType.unit if v.declaredType is not None else "") or ""
-            if v.type in _TYPE_NAMES:
-                self.variables[v.name] = Variable(v.name, v.valueReference, _TYPE_NAMES[v.type], v.causality,
-                                                  unit, v.start, v.description or "")
+        self.variables = variables_of(self.model_description)
         self.messages: list[tuple[int, str, str]] = []
         self._unzipdir = extract(str(path))
         self._cleanup = weakref.finalize(self, shutil.rmtree, self._unzipdir, True)
@@ -101,7 +96,7 @@ class CoSimInstance:
     # -- logging and calls ----------------------------------------------------
 
     def _log2(self, env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
-        self.messages.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
+        self._log3(env, status, category, message)
 
     def _log3(self, env: Any, status: int, category: bytes, message: bytes) -> None:
         self.messages.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
