@@ -61,9 +61,11 @@ target_link_libraries(dea_solver PUBLIC dea_physics ${SUNDIALS_STATIC} m)
 # build/NAME-fmi3.fmu (FMI 3.0).
 function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
   set(gen_dir ${CMAKE_BINARY_DIR}/generated/${NAME})
-  add_executable(gen_${NAME} fmu_src/gen_model_description.c)
+  # the generator links the binding for the model's nominals at the defaults
+  add_executable(gen_${NAME} fmu_src/gen_model_description.c ${BINDING_SOURCE})
   target_compile_definitions(gen_${NAME} PRIVATE MODEL_BINDING="${BINDING_HEADER}" MODEL_VERSION="${PROJECT_VERSION}")
   target_include_directories(gen_${NAME} PRIVATE fmu_src)
+  target_link_libraries(gen_${NAME} PRIVATE dea_physics)
   add_custom_command(
     OUTPUT ${gen_dir}/token.c ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}/fmi2 ${gen_dir}/fmi3

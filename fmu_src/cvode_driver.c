@@ -270,6 +270,17 @@ int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *r
         }
         flag = CVode(s->cvode, t_end, s->y, &t_ret, CV_ONE_STEP);
         if (flag < 0) break;
+        if (!((double)t_ret > t_prev)) {
+            /* a step that does not move the time (t + h == t) would be
+             * repeated until max_steps: end the advance at once instead */
+            sunrealtype h_last = 0.0;
+            CVodeGetLastStep(s->cvode, &h_last);
+            snprintf(msg, msg_len,
+                     "the solver made no progress at t = %s s: its internal step h = %s s no longer advances the "
+                     "time (t + h == t)",
+                     TXT_NUM(t_prev), TXT_NUM((double)h_last));
+            return -1;
+        }
         if (integrate_quadratures(s, t_prev, (double)t_ret, q) != 0) {
             snprintf(msg, msg_len, "the solver's interpolation failed at t = %s s", TXT_NUM((double)t_ret));
             return -1;

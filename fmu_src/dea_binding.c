@@ -21,15 +21,6 @@ ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
     return (ModelInputs){tr->in.V_B, dea_trajectory_position(&d, t), dea_trajectory_velocity(&d, t), tr->in.a};
 }
 
-int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now)
-{
-    /* a V_B other than V_ref is exact (it drives the deficit through
-     * (V_B - V_ref) / R_E) but makes the deficit as large as the charge
-     * itself: an event re-expresses it, so that the current keeps the
-     * solver's relative accuracy */
-    return !model_same_up_to_rounding(now->V_B, ref->V_B);
-}
-
 int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
 {
     /* x and v must be the trajectory's at t, a and V_B its own, each up to
@@ -105,6 +96,14 @@ ModelReference model_reference_at(const ModelReference *current, const ModelInpu
 }
 
 void model_reference_follow(ModelReference *ref, const ModelInputs *now) { ref->x = now->x; }
+
+ModelReference model_physical_reference(const ModelReference *current)
+{
+    /* u = q - k C(x) V_ref is the charge itself when V_ref = 0, whatever x */
+    return (DeaChargeRef){current->x, 0.0};
+}
+
+void model_nominals(const Model *m, double nominal[MODEL_NSTATES]) { dea_state_nominals(m, nominal); }
 
 
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)

@@ -69,7 +69,7 @@ typedef DeaOutputPartials ModelOutputPartials;
 #define DEPS_F_ve (DEP_X | DEP_H)
 #define DEPS_F_em (DEP_X | DEP_U)
 #define DEPS_F_s (DEP_X | DEP_A)
-#define DEPS_q (DEP_X | DEP_U)
+#define DEPS_q DEP_U /* the charge is a state: no input moves it instantly */
 #define DEPS_V_DE (DEP_X | DEP_U)
 #define DEPS_i_B (DEP_V_B | DEP_X | DEP_U)
 #define DEPS_C_DE (DEP_X)
@@ -96,10 +96,10 @@ typedef DeaOutputPartials ModelOutputPartials;
     \
     SOLVER_COUNTER_ROWS(X) \
     \
-    X(141, "state.u", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge deficit q - k C_DE(x) V_ref, k = R_L / (R_E + R_L), V_ref the source voltage at the last event (Model Exchange) or at the start of the step (Co-Simulation)") \
+    X(141, "state.q", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge on the electrodes (eq. 4), the same in every interface (Co-Simulation integrates it internally as its deficit from k C_DE(x) V_B, k = R_L / (R_E + R_L))") \
     X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1, sigma_21 - c1 sigma_e (eqs. 19-22)") \
     X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2, sigma_22 - c2 sigma_e (eqs. 19-22)") \
-    X(151, "der(state.u)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_V | DEP_U, 141, "Rate of the charge deficit (eq. 4 in deficit form)") \
+    X(151, "der(state.q)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_U, 141, "Rate of the charge, (V_B - q / C_DE) / R_E - q / (C_DE R_L) (eq. 4)") \
     X(152, "der(state.h1)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H1, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H1), 142, "Rate of the branch-1 history, -nu1 (c1 sigma_e + h1)") \
     X(153, "der(state.h2)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H2, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H2), 143, "Rate of the branch-2 history, -nu2 (c2 sigma_e + h2)") \
     X(154, "der(E_B)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_EB, "W", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_U, 116, "Power from the source, V_B i_B") \

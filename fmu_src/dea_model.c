@@ -421,6 +421,21 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
     for (int i = ST_EB; i <= ST_WEM; ++i) scale[i] = fmax(C * V * V, fabs(y[i]));
 }
 
+void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
+{
+    const FilmGeometry *g = &m->geom;
+    const double E = m->E_breakdown;
+    nominal[ST_U] = g->eps * E * g->x_ref * g->lambda_p * g->y_ref;
+    nominal[ST_H1] = nominal[ST_H2] = fabs(m->ogden.mu[0]) + fabs(m->ogden.mu[1]);
+    const double energy = 0.5 * g->eps * E * E * g->x_ref * g->y_ref * g->z_ref;
+    for (int i = ST_EB; i <= ST_WEM; ++i) nominal[i] = energy;
+    /* a nominal must be > 0 and finite (FMI 2.0.4, 3.2.2): the magnitude
+     * limit of the parameters keeps each product finite, and a degenerate
+     * product falls back to 1 as the standard asks for an unknown one */
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        if (!(isfinite(nominal[i]) && nominal[i] > 0.0)) nominal[i] = 1.0;
+}
+
 /* ---- points, rates and outputs in the point form, with their partials ---- */
 
 DeaPoint dea_point_on(const DeaTrajectory *tr, double t)

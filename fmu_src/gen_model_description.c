@@ -17,6 +17,7 @@
 
 #include "instance.h"
 #include "instance_state.h"
+#include "model_api.h"
 
 #ifndef MODEL_VERSION
 #define MODEL_VERSION "0.0.0"
@@ -65,6 +66,66 @@ static void token(char out[40])
 }
 
 /* ---- shared helpers ------------------------------------------------------------------ */
+
+/* The nominals of the continuous states at the default parameters (the
+ * binding's own model_nominals, which the runtime returns). */
+static double NOMINALS[MODEL_NSTATES > 0 ? MODEL_NSTATES : 1];
+
+static int default_nominals(void)
+{
+    ModelParams p;
+    memset(&p, 0, sizeof p);
+    for (size_t i = 0; i < NVARS; ++i) {
+        const VarInfo *v = &VARS[i];
+        if (v->causality != VC_PARAMETER || v->group != VG_MODEL) continue;
+        char *a = (char *)&p + v->offset;
+        if (v->type == VT_REAL) *(double *)a = v->start;
+        else *(int *)a = (int)v->start;
+    }
+    Model m;
+    char msg[1024];
+    if (model_build(&p, &m, msg, sizeof msg) != 0) {
+        fprintf(stderr, "the default parameters do not build the model: %s\n", msg);
+        return -1;
+    }
+    model_nominals(&m, NOMINALS);
+    return 0;
+}
+
+/* The closed bounds of a parameter's range, declared as min and max (an
+ * open bound, like the (0, inf) of a length, is not declared). */
+static void range_bounds(VarRange r, int *has_min, double *min, int *has_max, double *max)
+{
+    *has_min = *has_max = 0;
+    switch (r) {
+    case RANGE_NONNEGATIVE: case RANGE_STEP_LIMIT: *has_min = 1, *min = 0.0; break;
+    case RANGE_AT_LEAST_ONE: *has_min = 1, *min = 1.0; break;
+    case RANGE_FRACTION: *has_min = *has_max = 1, *min = 0.0, *max = 1.0; break;
+    case RANGE_COUNT: *has_min = *has_max = 1, *min = 1.0, *max = 2147483647.0; break;
+    case RANGE_BDF_ORDER: *has_min = *has_max = 1, *min = 1.0, *max = 5.0; break;
+    case RANGE_MAX_STEPS: *has_min = *has_max = 1, *min = 1.0, *max = SOLVER_MAX_STEPS_LIMIT; break;
+    case RANGE_FAIL_COUNT: *has_min = *has_max = 1, *min = 1.0, *max = SOLVER_MAX_FAILS_LIMIT; break;
+    default: break;
+    }
+}
+
+/* min, max and nominal attributes of a variable, as either standard writes them. */
+static void put_bounds(FILE *f, const VarInfo *v)
+{
+    if (v->causality == VC_PARAMETER && v->type != VT_BOOLEAN) {
+        int has_min, has_max;
+        double min, max;
+        range_bounds(v->range, &has_min, &min, &has_max, &max);
+        if (v->type == VT_REAL) {
+            if (has_min) fprintf(f, " min=\"%.17g\"", min);
+            if (has_max) fprintf(f, " max=\"%.17g\"", max);
+        } else {
+            if (has_min) fprintf(f, " min=\"%d\"", (int)min);
+            if (has_max) fprintf(f, " max=\"%d\"", (int)max);
+        }
+    }
+    if (v->group == VG_STATE) fprintf(f, " nominal=\"%.17g\"", NOMINALS[v->offset]);
+}
 
 static void put_escaped(FILE *f, const char *s)
 {
@@ -233,14 +294,17 @@ static int write_fmi2(FILE *f, const char *tok)
             char tname[64];
             type_for_unit(v->unit, tname, sizeof tname);
             fprintf(f, "      <Real declaredType=\"%s\" unit=\"%s\"", tname, v->unit);
+            put_bounds(f, v);
             if (has_start) fprintf(f, " start=\"%.17g\"", v->start);
             if (is_derivative(v))
                 for (size_t j = 0; j < NVARS; ++j)
                     if (VARS[j].vr == v->der) fprintf(f, " derivative=\"%zu\"", j + 1);
             fputs("/>\n", f);
         } else if (v->type == VT_INTEGER) {
-            if (has_start) fprintf(f, "      <Integer start=\"%d\"/>\n", (int)v->start);
-            else fputs("      <Integer/>\n", f);
+            fputs("      <Integer", f);
+            put_bounds(f, v);
+            if (has_start) fprintf(f, " start=\"%d\"", (int)v->start);
+            fputs("/>\n", f);
         } else {
             fprintf(f, "      <Boolean start=\"%s\"/>\n", v->start != 0.0 ? "true" : "false");
         }
@@ -343,6 +407,7 @@ static int write_fmi3(FILE *f, const char *tok)
             type_for_unit(v->unit, tname, sizeof tname);
             fprintf(f, " declaredType=\"%s\"", tname);
         }
+        put_bounds(f, v);
         const int has_start = v->causality == VC_INPUT || v->causality == VC_PARAMETER;
         if (has_start) {
             if (v->type == VT_REAL) fprintf(f, " start=\"%.17g\"", v->start);
@@ -395,6 +460,7 @@ int main(int argc, char **argv)
                 MODEL_NEVENT_INDICATORS);
         return 1;
     }
+    if (default_nominals() != 0) return 1;
     char tok[40];
     token(tok);
     FILE *f = fopen(argv[2], "w");

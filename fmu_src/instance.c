@@ -181,6 +181,7 @@ static void set_defaults(DynState *s, InstKind kind)
     s->rtol = MODEL_DEFAULT_TOLERANCE;
     s->outputs_dirty = 1;
     s->restart_pending = 1;
+    s->t_evaluated = -INFINITY;
 }
 
 /* Every parameter in its range (the table), then the model built from
@@ -206,10 +207,7 @@ static InstStatus ensure_model(Instance *c, const char *fn)
     return INST_OK;
 }
 
-static SolverLimits solver_limits(const SolverParams *p)
-{
-    return (SolverLimits){p->max_steps, p->max_order, p->max_err_test_fails, p->max_conv_fails, p->h_max};
-}
+static SolverLimits solver_limits(const SolverParams *p) { return *p; }
 
 /* The solver's callbacks: the trajectory of the step being integrated. */
 typedef struct StepContext {
@@ -368,22 +366,29 @@ static ModelTrajectory output_trajectory(const DynState *s, double *t)
     return (ModelTrajectory){0.0, s->inputs};
 }
 
-/* Model Exchange's view of its state at the current inputs: in continuous
- * time the state refers to the trajectory as it moves (V_ref kept); in
- * event and initialisation modes the reference is frozen where the event
- * began, so inputs set there are a jump that the state is re-expressed
- * across (the charge is kept) before it is used. */
-static void me_view(const Instance *c, const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
+/* Model Exchange's state is the physical state (model_physical_reference):
+ * it depends on no input, so inputs set at any instant are used as they are
+ * and nothing is ever re-expressed; the reference only follows the inputs
+ * (the position the capacitance is evaluated at). */
+static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
 {
     const ModelInputs now = model_inputs_at(&s->traj, s->time);
     memcpy(y, s->y, sizeof s->y);
     *ref = s->ref;
-    if (s->mode & (MODE_EVENT | MODE_INIT)) {
-        const ModelReference to = model_reference_at(ref, &now);
-        model_rebase(&c->model, y, ref, &to);
-        *ref = to;
-    } else {
-        model_reference_follow(ref, &now);
+    model_reference_follow(ref, &now);
+}
+
+/* The initial state at the inputs, as the interface holds it: Model
+ * Exchange's in its physical form. */
+static void initial_state(const Model *m, int kind, const ModelInputs *in, double y[MODEL_NSTATES],
+                          ModelReference *ref)
+{
+    model_initial_state(m, in, y, ref);
+    if (kind == KIND_MODEL_EXCHANGE) {
+        const ModelReference physical = model_physical_reference(ref);
+        model_rebase(m, y, ref, &physical);
+        *ref = physical;
+        model_reference_follow(ref, in);
     }
 }
 
@@ -430,10 +435,10 @@ static int compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, So
     ModelReference ref = s->ref;
     ModelOutputs o = s->outputs;
     if (s->mode & (MODE_INSTANTIATED | MODE_INIT)) {
-        model_initial_state(&c->model, &s->inputs, y0, &ref);
+        initial_state(&c->model, s->kind, &s->inputs, y0, &ref);
         y = y0;
     } else if (s->kind == KIND_MODEL_EXCHANGE) {
-        me_view(c, s, y0, &ref);
+        me_view(s, y0, &ref);
         y = y0;
     }
     model_outputs(&c->model, &tr, t, &s->inputs, &ref, y, &o);
@@ -487,7 +492,7 @@ InstStatus inst_exit_init(Instance *c, const char *fn)
     /* the initial state is built aside and taken only if every output is
      * finite: otherwise the instance stays in initialisation, fixable */
     DynState next = c->s;
-    model_initial_state(&c->model, &next.inputs, next.y, &next.ref);
+    initial_state(&c->model, next.kind, &next.inputs, next.y, &next.ref);
     next.time = next.last_successful_time = next.start_time;
     next.tau_out = 0.0;
     next.traj = (ModelTrajectory){next.start_time, next.inputs};
@@ -516,6 +521,9 @@ InstStatus inst_reset(Instance *c)
     return INST_OK;
 }
 
+/* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's magnitude. */
+static double clock_resolution(double t) { return ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40); }
+
 /* ---- getters and setters ----------------------------------------------------------- */
 
 /* The value of a local (a continuous state or its derivative) now. */
@@ -528,9 +536,9 @@ static int local_value(Instance *c, const VarInfo *v, double *value)
     if (c->s.mode & (MODE_INSTANTIATED | MODE_INIT)) {
         const ModelInputs at = model_inputs_at(&tr, t);
         if (model_check_inputs(&c->model, &at, c->msg, sizeof c->msg) != 0) return -1;
-        model_initial_state(&c->model, &c->s.inputs, y, &ref);
+        initial_state(&c->model, c->s.kind, &c->s.inputs, y, &ref);
     } else if (c->s.kind == KIND_MODEL_EXCHANGE) {
-        me_view(c, &c->s, y, &ref);
+        me_view(&c->s, y, &ref);
     } else {
         /* Co-Simulation: the solver's state re-expressed at the output point */
         memcpy(y, c->s.y, sizeof y);
@@ -539,6 +547,10 @@ static int local_value(Instance *c, const VarInfo *v, double *value)
         model_reference_follow(&ref, &at);
         model_rebase(&c->model, y, &c->s.ref, &ref);
     }
+    /* the states as the table declares them: physical in every interface */
+    const ModelReference physical = model_physical_reference(&ref);
+    model_rebase(&c->model, y, &ref, &physical);
+    ref = physical;
     if (v->group == VG_STATE) {
         *value = y[v->offset];
     } else if (v->group == VG_INDICATOR) {
@@ -671,8 +683,27 @@ static void store(Instance *c, const VarInfo *v, double value)
     }
 }
 
+/* Model Exchange, inputs set in continuous time.  Inputs that continue
+ * their trajectory up to rounding keep it (and its anchor, as in
+ * Co-Simulation).  Inputs that jump are a discontinuity the environment's
+ * solver must restart at; a master that sets its inputs as it evaluates,
+ * forward in time, needs nothing, but one that applies them only at its
+ * communication points (fmpy, fmusim) has by then evaluated the model past
+ * this instant with the old inputs: only then the FMU asks for a step event
+ * (fmi2CompletedIntegratorStep's enterEventMode), at which such masters
+ * restart their solver here.  The states are physical and stay as they are. */
+static void me_inputs_set(DynState *s, const ModelTrajectory *before)
+{
+    if (model_inputs_continue(before, s->time, &s->inputs, clock_resolution(s->time))) {
+        s->traj = *before;
+        return;
+    }
+    if (s->t_evaluated > s->time + clock_resolution(s->time)) s->input_jump = 1;
+}
+
 InstStatus inst_set_real(Instance *c, const char *fn, const unsigned vr[], size_t n, const double value[])
 {
+    const ModelTrajectory before = c->s.traj;
     /* all or nothing: check every entry before storing any */
     for (size_t i = 0; i < n; ++i) {
         const VarInfo *v = lookup(c, fn, vr[i], VT_REAL);
@@ -691,6 +722,7 @@ InstStatus inst_set_real(Instance *c, const char *fn, const unsigned vr[], size_
             status = INST_WARNING;
         }
     }
+    if (c->s.kind == KIND_MODEL_EXCHANGE && c->s.mode == MODE_CONTINUOUS) me_inputs_set(&c->s, &before);
     return status;
 }
 
@@ -723,7 +755,6 @@ InstStatus inst_set_bool(Instance *c, const char *fn, const unsigned vr[], size_
 
 /* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's
  * magnitude (at least 1 s). */
-static double clock_resolution(double t) { return ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40); }
 
 static double clock_tick(double t)
 {
@@ -793,6 +824,17 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         LOG_ERR(c, "%s: communicationStepSize = %s s is below the FMU's clock resolution at t = %s s", fn, TXT_NUM(h),
                 TXT_NUM(t));
         return INST_ERROR;
+    }
+    /* a largest internal step below the clock's resolution at the step's
+     * end could not advance the time there (bounded work, README) */
+    if (s->solver.h_max > 0.0 && s->solver.h_max < clock_resolution(clock_end)) {
+        LOG_DISCARD(c, "%s at t = %s s refused: solver.h_max = %s s is below the FMU's clock resolution there, "
+                       "2^-40 max(1, |t|) = %s s: internal steps that short cannot advance the time; allowed is 0 "
+                       "(no limit) or h_max >= %s s up to this step's end",
+                    fn, TXT_NUM(s->time), TXT_NUM(s->solver.h_max), TXT_NUM(clock_resolution(clock_end)),
+                    TXT_NUM(clock_resolution(clock_end)));
+        s->mode = MODE_STEP_FAILED;
+        return INST_DISCARD;
     }
     if (s->stop_time_defined && t_end > s->stop_time + 1e-9 * fmax(1.0, fabs(s->stop_time))) {
         LOG_DISCARD(c, "%s: the step to t = %s s goes past stopTime = %s s", fn, TXT_NUM(t_end), TXT_NUM(s->stop_time));
@@ -941,8 +983,8 @@ InstStatus inst_get_states(Instance *c, const char *fn, double x[], size_t n)
     if (!check_count(c, fn, n, MODEL_NSTATES, "continuous states")) return INST_ERROR;
     if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
     ModelReference ref;
-    if (c->s.mode & MODE_RUNNING) me_view(c, &c->s, x, &ref);
-    else model_initial_state(&c->model, &c->s.inputs, x, &ref);
+    if (c->s.mode & MODE_RUNNING) me_view(&c->s, x, &ref);
+    else initial_state(&c->model, c->s.kind, &c->s.inputs, x, &ref);
     return INST_OK;
 }
 
@@ -956,7 +998,7 @@ static int me_point(Instance *c, double y[MODEL_NSTATES], ModelReference *ref, M
             snprintf(c->msg, sizeof c->msg, "continuous state %d = %g is not finite", i, c->s.y[i]);
             return -1;
         }
-    me_view(c, &c->s, y, ref);
+    me_view(&c->s, y, ref);
     return 0;
 }
 
@@ -972,6 +1014,7 @@ InstStatus inst_get_derivatives(Instance *c, const char *fn, double dx[], size_t
         return INST_DISCARD;
     }
     model_rates(&c->model, &c->s.traj, c->s.time, &ref, y, dx);
+    if (c->s.mode == MODE_CONTINUOUS) c->s.t_evaluated = fmax(c->s.t_evaluated, c->s.time);
     for (size_t i = 0; i < n; ++i)
         if (!isfinite(dx[i])) {
             LOG_DISCARD(c, "%s at t = %s s: the derivative of state %zu = %g is not finite: the model leaves its "
@@ -986,16 +1029,8 @@ InstStatus inst_get_nominals(Instance *c, const char *fn, double nominal[], size
 {
     if (!check_count(c, fn, n, MODEL_NSTATES, "nominals")) return INST_ERROR;
     if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
-    const ModelInputs at = model_inputs_at(&c->s.traj, c->s.time);
-    double y[MODEL_NSTATES];
-    ModelReference ref;
-    if (model_check_inputs(&c->model, &at, c->msg, sizeof c->msg) != 0) {
-        for (size_t i = 0; i < n; ++i) nominal[i] = 1.0;
-        return INST_OK;
-    }
-    if (c->s.mode & MODE_RUNNING) me_view(c, &c->s, y, &ref);
-    else model_initial_state(&c->model, &c->s.inputs, y, &ref);
-    model_scales(&c->model, &at, y, nominal);
+    /* from the parameters alone: the same in every mode of a run */
+    model_nominals(&c->model, nominal);
     return INST_OK;
 }
 
@@ -1013,7 +1048,7 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
             return INST_DISCARD;
         }
     } else {
-        model_initial_state(&c->model, &c->s.inputs, y, &ref);
+        initial_state(&c->model, c->s.kind, &c->s.inputs, y, &ref);
     }
     /* the event indicators are the model's event roots */
     model_roots(&c->model, &c->s.traj, c->s.time, &ref, y, g);
@@ -1032,12 +1067,9 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
 
 InstStatus inst_enter_event_mode(Instance *c)
 {
-    /* the reference freezes where the event begins: inputs set in event
-     * mode are a jump, across which the state is re-expressed */
-    if (c->s.mode == MODE_CONTINUOUS) {
-        const ModelInputs now = model_inputs_at(&c->s.traj, c->s.time);
-        model_reference_follow(&c->s.ref, &now);
-    }
+    /* the environment's solver restarts after the event */
+    c->s.t_evaluated = -INFINITY;
+    c->s.input_jump = 0;
     c->s.mode = MODE_EVENT;
     c->s.outputs_dirty = 1;
     return INST_OK;
@@ -1053,7 +1085,7 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
     if (ensure_model(c, "update of the discrete states") != INST_OK) return INST_ERROR;
     double y[MODEL_NSTATES];
     ModelReference ref;
-    me_view(c, &c->s, y, &ref);
+    me_view(&c->s, y, &ref);
     /* the model's own event (the environment located an event indicator's
      * crossing, or the inputs jumped): impacts, contacts */
     if (model_event(&c->model, &c->s.traj, c->s.time, c->s.rtol, y, &ref))
@@ -1068,6 +1100,8 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
 
 InstStatus inst_enter_continuous(Instance *c)
 {
+    c->s.t_evaluated = -INFINITY;
+    c->s.input_jump = 0;
     c->s.mode = MODE_CONTINUOUS;
     c->s.outputs_dirty = 1;
     return INST_OK;
@@ -1075,11 +1109,15 @@ InstStatus inst_enter_continuous(Instance *c)
 
 InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, int *terminate)
 {
-    const ModelInputs now = model_inputs_at(&c->s.traj, c->s.time);
-    *enter_event_mode = model_reference_needs_event(&c->s.ref, &now);
+    /* the states are physical and need no event; an input jump after the
+     * solver has evaluated past it does (me_inputs_set), as do the model's
+     * own events, through its event indicators */
+    *enter_event_mode = c->s.input_jump;
+    if (*enter_event_mode)
+        LOG_EVENT(c, "t = %s s: a step event: the inputs jumped after the solver had evaluated the model past "
+                     "this instant",
+                  TXT_NUM(c->s.time));
     *terminate = 0;
-    if (*enter_event_mode) LOG_EVENT(c, "t = %s s: a step event, to re-express the state after an input jump",
-                                     TXT_NUM(c->s.time));
     c->s.outputs_dirty = 1;
     if (update_outputs(c, "completed integrator step") != INST_OK) return INST_OK;
     return check_warnings(c, c->s.time);
@@ -1125,9 +1163,9 @@ InstStatus inst_directional_derivative(Instance *c, const char *fn, const unsign
         return INST_ERROR;
     }
     if (c->s.mode & (MODE_INSTANTIATED | MODE_INIT)) {
-        model_initial_state(&c->model, &c->s.inputs, y, &ref);
+        initial_state(&c->model, c->s.kind, &c->s.inputs, y, &ref);
     } else if (me) {
-        me_view(c, &c->s, y, &ref);
+        me_view(&c->s, y, &ref);
     } else {
         /* Co-Simulation: the solver's state re-expressed at the point */
         memcpy(y, c->s.y, sizeof y);
@@ -1217,7 +1255,8 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
     const int cs_modes = MODE_STEP_COMPLETE | MODE_STEP_FAILED, me_modes = MODE_EVENT | MODE_CONTINUOUS;
     if ((s->kind == KIND_CO_SIMULATION && (s->mode & me_modes)) || (s->kind == KIND_MODEL_EXCHANGE && (s->mode & cs_modes)))
         return snprintf(msg, len, "mode '%s' does not belong to its interface", inst_mode_name((InstMode)s->mode)), -1;
-    const int flags[] = {s->stop_time_defined, s->outputs_dirty, s->stale_warned, s->restart_pending, s->terminated};
+    const int flags[] = {s->stop_time_defined, s->outputs_dirty, s->stale_warned, s->restart_pending, s->terminated,
+                         s->input_jump};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; ++i)
         if (!is_flag(flags[i])) return snprintf(msg, len, "flag %zu = %d is neither false nor true", i, flags[i]), -1;
     if (s->warn_flags > 0xffu) return snprintf(msg, len, "its warning flags %u are out of range", s->warn_flags), -1;
@@ -1233,6 +1272,8 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
     if (s->stop_time_defined && !(isfinite(s->stop_time) && s->stop_time >= s->start_time))
         return snprintf(msg, len, "stopTime = %g is out of range: allowed range is [startTime = %g, inf)", s->stop_time,
                         s->start_time), -1;
+    if (!(s->t_evaluated == -INFINITY || isfinite(s->t_evaluated)))
+        return snprintf(msg, len, "its latest evaluation time %g s is neither finite nor -inf", s->t_evaluated), -1;
     if (!(isfinite(s->tau_out) && s->tau_out >= 0.0 && isfinite(s->last_h) && s->last_h >= 0.0))
         return snprintf(msg, len, "its output time %g s or last step %g s is out of range", s->tau_out, s->last_h), -1;
     for (int i = 0; i < MODEL_NSTATES; ++i)

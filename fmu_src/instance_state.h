@@ -31,6 +31,11 @@ typedef struct {
     int outputs_dirty;
     int stale_warned; /* "outputs not updated" said once until the inputs change */
     int restart_pending;
+    /* Model Exchange: the latest time the environment evaluated the model at
+     * in continuous time since the last event, and whether inputs set since
+     * then jumped although its solver had already evaluated past them */
+    double t_evaluated;
+    int input_jump;
     int terminated;
     unsigned warn_flags; /* the model's warnings, for one per crossing */
     double last_successful_time;

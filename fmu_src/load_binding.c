@@ -60,10 +60,12 @@ ModelReference model_reference_at(const ModelReference *current, const ModelInpu
 
 void model_reference_follow(ModelReference *ref, const ModelInputs *now) { (void)ref, (void)now; }
 
-int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now)
+ModelReference model_physical_reference(const ModelReference *current)
 {
-    return !model_same_up_to_rounding(now->V_B, ref->V_ref);
+    return (LoadRef){0.0, current->contact}; /* u is the charge when V_ref = 0 */
 }
+
+void model_nominals(const Model *m, double nominal[MODEL_NSTATES]) { load_state_nominals(m, nominal); }
 
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)
 {

@@ -64,7 +64,7 @@ typedef LoadOutputPartials ModelOutputPartials;
 #define DEPS_F_ve (DEP_X | DEP_H)
 #define DEPS_F_em (DEP_X | DEP_U)
 #define DEPS_F_s (DEP_X | DEP_A)
-#define DEPS_q (DEP_X | DEP_U)
+#define DEPS_q DEP_U /* the charge is a state: no input moves it instantly */
 #define DEPS_V_DE (DEP_X | DEP_U)
 #define DEPS_i_B (DEP_V_B | DEP_X | DEP_U)
 #define DEPS_C_DE (DEP_X)
@@ -89,7 +89,7 @@ typedef LoadOutputPartials ModelOutputPartials;
     \
     SOLVER_COUNTER_ROWS(X) \
     \
-    X(141, "state.u", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge deficit q - k C_DE(x) V_ref, k = R_L / (R_E + R_L), V_ref the source voltage at the last event (Model Exchange) or at the start of the step (Co-Simulation)") \
+    X(141, "state.q", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge on the electrodes (eq. 4), the same in every interface (Co-Simulation integrates it internally as its deficit from k C_DE(x) V_B, k = R_L / (R_E + R_L))") \
     X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1 (eqs. 19-22)") \
     X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2 (eqs. 19-22)") \
     X(161, "x", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, x, "m", 0, RANGE_ANY, DEP_X, 0, "Platform position = actuator length = slider position r_s (a state)") \
@@ -105,7 +105,7 @@ typedef LoadOutputPartials ModelOutputPartials;
     X(171, "E_impact", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, E_impact, "J", 0, RANGE_ANY, DEP_ST(LS_EIMP), 0, "Kinetic energy lost in impacts on the stops (restitution stop.e) and in coming to rest there") \
     X(175, "stop.indicator_min", REAL, LOCAL, CONTINUOUS, CALCULATED, INDICATOR, 0, "1", 0, RANGE_ANY, DEP_NONE, 0, "Event indicator of stop.x_min, only its sign matters: (x - stop.x_min) / (stop.x_max - stop.x_min) while free, F_stop / 1 N at rest on the stop") \
     X(176, "stop.indicator_max", REAL, LOCAL, CONTINUOUS, CALCULATED, INDICATOR, 1, "1", 0, RANGE_ANY, DEP_NONE, 0, "Event indicator of stop.x_max, only its sign matters: (stop.x_max - x) / (stop.x_max - stop.x_min) while free, -F_stop / 1 N at rest on the stop") \
-    X(181, "der(state.u)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_V | DEP_U, 141, "Rate of the charge deficit (eq. 4 in deficit form)") \
+    X(181, "der(state.q)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_U, 141, "Rate of the charge, (V_B - q / C_DE) / R_E - q / (C_DE R_L) (eq. 4)") \
     X(182, "der(state.h1)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_H1, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(LS_H1), 142, "Rate of the branch-1 history") \
     X(183, "der(state.h2)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_H2, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(LS_H2), 143, "Rate of the branch-2 history") \
     X(184, "der(x)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_X, "m/s", 0, RANGE_ANY, DEP_V, 161, "Platform velocity (0 at a stop)") \

@@ -350,6 +350,17 @@ void load_initial_state(const LoadModel *m, const LoadInputs *in, double y[LOAD_
     if (side != CONTACT_NONE && (presses(side, holding_force(m, in, ref, y, side)))) ref->contact = side;
 }
 
+void load_state_nominals(const LoadModel *m, double nominal[LOAD_NSTATES])
+{
+    double film[DEA_NSTATES];
+    dea_state_nominals(&m->film, film);
+    for (int i = 0; i < DEA_NSTATES; ++i) nominal[FROM_FILM[i]] = film[i];
+    const double x_scale = fmax(fabs(m->x_min), fabs(m->x_max));
+    nominal[LS_X] = x_scale > 0.0 && isfinite(x_scale) ? x_scale : 1.0;
+    nominal[LS_V] = nominal[LS_X] / 1.0;
+    for (int i = LS_WEXT; i <= LS_EIMP; ++i) nominal[i] = film[ST_EB];
+}
+
 void load_state_scales(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
                        double scale[LOAD_NSTATES])
 {

@@ -142,6 +142,10 @@ void load_roots(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, co
 int load_event(const LoadModel *m, const LoadInputs *in, double x_tol, double y[LOAD_NSTATES], LoadRef *ref);
 
 /* Natural magnitudes of the states, for absolute tolerances and nominals. */
+/* Nominal magnitudes of the physical states from the parameters alone (the
+ * film's as dea_state_nominals; the position the stops' magnitude, the
+ * velocity that length per second, every energy the film's at breakdown). */
+void load_state_nominals(const LoadModel *m, double nominal[LOAD_NSTATES]);
 void load_state_scales(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
                        double scale[LOAD_NSTATES]);
 

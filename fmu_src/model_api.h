@@ -26,6 +26,8 @@
 #include <stddef.h>
 
 #include MODEL_BINDING
+#include "solver.h"
+#include "solver_variables.h"
 
 /* Inputs that differ only by rounding continue a step (the contract): two
  * values are the same up to rounding within MODEL_CONTINUATION_ULPS units in
@@ -46,11 +48,12 @@ typedef struct {
     ModelInputs in;
 } ModelTrajectory;
 
-/* Solver settings of the instance, set like parameters (group SOLVER). */
-typedef struct {
-    int max_steps, max_order, max_err_test_fails, max_conv_fails;
-    double h_max;
-} SolverParams;
+/* Solver settings of the instance, set like parameters (group SOLVER): the
+ * driver's limits themselves, each with its row in SOLVER_PARAMETER_ROWS. */
+typedef SolverLimits SolverParams;
+#define SOLVER_ROW_BYTES(vr, name, type, ...) +sizeof(VAR_CTYPE_##type)
+_Static_assert(sizeof(SolverParams) == 0 SOLVER_PARAMETER_ROWS(SOLVER_ROW_BYTES),
+               "every field of SolverLimits needs its row in SOLVER_PARAMETER_ROWS (solver_variables.h)");
 
 /* Solver counters, read like outputs (group COUNTER). */
 typedef struct {
@@ -86,10 +89,16 @@ ModelReference model_reference_at(const ModelReference *current, const ModelInpu
  * between events: updated to the inputs now, keeping what only an event
  * changes (the actuator: x follows, V_ref stays). */
 void model_reference_follow(ModelReference *ref, const ModelInputs *now);
-/* Whether a Model Exchange state should be re-expressed at an event because
- * a held input moved away from what it refers to in continuous time (the
- * source voltage): the FMU then asks for a step event. */
-int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now);
+/* The reference under which the state vector holds the physical state
+ * itself (for the actuators, the charge q = u + k C(x) V_ref with V_ref = 0,
+ * and the contact kept): Model Exchange's continuous states, which depend
+ * on no input, so that the environment's solver sees states that move
+ * continuously whatever the inputs do and an input never needs an event. */
+ModelReference model_physical_reference(const ModelReference *current);
+/* Nominal magnitudes of the physical states, from the parameters alone
+ * (declared in the model descriptions from the defaults and returned by
+ * GetNominalsOfContinuousStates: they never change within a run). */
+void model_nominals(const Model *m, double nominal[MODEL_NSTATES]);
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to);
 /* Co-Simulation along a trajectory, the state referring to ref: the rates
  * of the solved states, their Jacobian (row-major), the quadratures' rates;

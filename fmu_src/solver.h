@@ -27,10 +27,19 @@ typedef struct {
     void *user;
 } SolverProblem;
 
+/* The limits of one advance; every one reaches CVODE (max_steps is the
+ * driver's own count of CVODE's one-step calls).  h_max first: no padding,
+ * so that the instance's table of settings can be checked against it. */
 typedef struct {
-    int max_steps, max_order, max_err_test_fails, max_conv_fails;
     double h_max; /* 0 = unlimited */
+    int max_steps, max_order, max_err_test_fails, max_conv_fails;
 } SolverLimits;
+
+/* The largest counts the instance accepts, and the smallest h_max > 0:
+ * with them every advance ends after a bounded amount of work (README). */
+#define SOLVER_MAX_STEPS_LIMIT 1000000
+#define SOLVER_MAX_FAILS_LIMIT 100
+#define SOLVER_H_MAX_FLOOR 0x1p-40
 
 typedef struct {
     long steps, rhs_evals, jac_evals, restarts;

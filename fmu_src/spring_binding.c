@@ -70,10 +70,11 @@ ModelReference model_reference_at(const ModelReference *current, const ModelInpu
 }
 
 void model_reference_follow(ModelReference *ref, const ModelInputs *now) { (void)ref, (void)now; }
-int model_reference_needs_event(const ModelReference *ref, const ModelInputs *now)
+ModelReference model_physical_reference(const ModelReference *current) { return *current; }
+void model_nominals(const Model *m, double nominal[MODEL_NSTATES])
 {
-    (void)ref, (void)now;
-    return 0;
+    (void)m;
+    nominal[SP_W] = 1e-3; /* a millijoule: a newton over a millimetre */
 }
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)
 {

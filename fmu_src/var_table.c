@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "solver.h"
 #include "text.h"
 
 int var_range_check(VarRange range, const char *name, double value, char *msg, size_t msg_len)
@@ -32,6 +33,17 @@ int var_range_check(VarRange range, const char *name, double value, char *msg, s
         break;
     case RANGE_BDF_ORDER:
         if (!(value >= 1.0 && value <= 5.0)) allowed = "integers 1 to 5";
+        break;
+    case RANGE_MAX_STEPS:
+        if (!(value >= 1.0 && value <= SOLVER_MAX_STEPS_LIMIT)) allowed = "integers 1 to 1000000";
+        break;
+    case RANGE_FAIL_COUNT:
+        if (!(value >= 1.0 && value <= SOLVER_MAX_FAILS_LIMIT)) allowed = "integers 1 to 100";
+        break;
+    case RANGE_STEP_LIMIT:
+        /* a shorter largest step would not advance the FMU's clock */
+        if (!(value == 0.0 || (isfinite(value) && value >= SOLVER_H_MAX_FLOOR)))
+            allowed = "0 (no limit) or [2^-40 = 9.094947e-13, inf) s";
         break;
     }
     if (allowed == NULL) return 0;

@@ -40,7 +40,10 @@ typedef enum {
     RANGE_FRACTION,     /* [0, 1] */
     RANGE_BOOLEAN,      /* false or true */
     RANGE_COUNT,        /* integer >= 1 */
-    RANGE_BDF_ORDER     /* integer 1 to 5 */
+    RANGE_BDF_ORDER,    /* integer 1 to 5 */
+    RANGE_MAX_STEPS,    /* integer 1 to SOLVER_MAX_STEPS_LIMIT */
+    RANGE_FAIL_COUNT,   /* integer 1 to SOLVER_MAX_FAILS_LIMIT */
+    RANGE_STEP_LIMIT    /* 0 (no limit) or [SOLVER_H_MAX_FLOOR, inf) */
 } VarRange;
 
 #define DEP_NONE 0u
@@ -78,6 +81,9 @@ int var_range_check(VarRange range, const char *name, double value, char *msg, s
  * the binding defines VAR_STRUCT_MODEL_INPUT, VAR_STRUCT_MODEL_OUTPUT,
  * VAR_STRUCT_MODEL_PARAMETER, VAR_STRUCT_SOLVER_PARAMETER and
  * VAR_STRUCT_COUNTER_OUTPUT. */
+#define VAR_CTYPE_REAL double
+#define VAR_CTYPE_INTEGER int
+#define VAR_CTYPE_BOOLEAN int
 #define VAR_TYPE_REAL VT_REAL
 #define VAR_TYPE_INTEGER VT_INTEGER
 #define VAR_TYPE_BOOLEAN VT_BOOLEAN
