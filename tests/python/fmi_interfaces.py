@@ -157,19 +157,34 @@ class Driver:
 
     # -- life cycle ----------------------------------------------------------------------
     def setup(self, tol: float | None = 1e-9, start: float = 0.0, stop: float | None = None) -> int:
-        self.time = self.last_successful = start
-        if self.v3:
+        """fmi2SetupExperiment, or FMI 3's arguments of fmi3EnterInitializationMode;
+        the driver's clock moves to the start only when the FMU takes it (a
+        refused call changes nothing, on either side)."""
+        if self.v3:  # FMI 3 passes them to fmi3EnterInitializationMode
             self._setup = (tol is not None, tol or 0.0, start, stop is not None, stop or 0.0)
             return OK
-        return self.call("fmi2SetupExperiment", ctypes.c_int(tol is not None), ctypes.c_double(tol or 0.0),
-                         ctypes.c_double(start), ctypes.c_int(stop is not None), ctypes.c_double(stop or 0.0))
+        st = self.call("fmi2SetupExperiment", ctypes.c_int(tol is not None), ctypes.c_double(tol or 0.0),
+                       ctypes.c_double(start), ctypes.c_int(stop is not None), ctypes.c_double(stop or 0.0))
+        if st in (OK, WARNING):
+            self.time = self.last_successful = start
+        return st
 
     def enter_init(self) -> int:
         if self.v3:
             td, tol, start, sd, stop = self._setup
-            return self.call("fmi2EnterInitializationMode", ctypes.c_bool(td), ctypes.c_double(tol),
-                             ctypes.c_double(start), ctypes.c_bool(sd), ctypes.c_double(stop))
+            st = self.call("fmi2EnterInitializationMode", ctypes.c_bool(td), ctypes.c_double(tol),
+                           ctypes.c_double(start), ctypes.c_bool(sd), ctypes.c_double(stop))
+            if st in (OK, WARNING):
+                self.time = self.last_successful = start
+            return st
         return self.call("fmi2EnterInitializationMode")
+
+    def completed_integrator_step(self) -> tuple[int, bool]:
+        """fmi2/3CompletedIntegratorStep: its status and enterEventMode."""
+        ev, term = (ctypes.c_bool(), ctypes.c_bool()) if self.v3 else (ctypes.c_int(), ctypes.c_int())
+        st = self.call("fmi2CompletedIntegratorStep", (ctypes.c_bool if self.v3 else ctypes.c_int)(1),
+                       ctypes.byref(ev), ctypes.byref(term))
+        return st, bool(ev.value)
 
     def exit_init(self) -> int:
         st = self.call("fmi2ExitInitializationMode")

@@ -66,7 +66,7 @@ BAD_PARAMETERS = [
     ("frame.r_r", -0.06, "(0, inf)"), ("frame.r_s0", 0.0, "(0, inf)"), ("frame.K1", -0.01, "[0, inf)"),
     ("frame.K3", math.nan, "[0, inf)"), ("frame.m_s", 0.0, "(0, inf)"), ("ogden.mu1", math.nan, "a finite number"),
     ("ogden.alpha2", math.inf, "a finite number"), ("g", -math.inf, "a finite number"),
-    ("solver.h_max", -1.0, "[0, inf)"),
+    ("solver.h_max", -1.0, "0 (no limit) or [2^-40 = 9.094947e-13, inf) s"),
 ]
 
 CASES: list[Case] = [
@@ -102,7 +102,7 @@ CASES: list[Case] = [
     Case("initial x <= 0", exit_init, ERROR, ("input x = -0.01 m is out of range: allowed range is (0, inf)",),
          params={"frame.enabled": False}, inputs={"x": -0.01}, mode="init"),
     # Integer and Boolean parameters
-    Case("solver.max_steps = 0", set_param("solver.max_steps", 0), ERROR, ("solver.max_steps = 0 is out of range: allowed range is integers >= 1",), mode="init"),
+    Case("solver.max_steps = 0", set_param("solver.max_steps", 0), ERROR, ("solver.max_steps = 0 is out of range: allowed range is integers 1 to 1000000",), mode="init"),
     Case("solver.max_order = 6", set_param("solver.max_order", 6), ERROR, ("solver.max_order = 6", "integers 1 to 5"), mode="init"),
     Case("Boolean 2", set_param("frame.enabled", 2), ERROR, ("frame.enabled = 2 is out of range: allowed range is false or true",), mode="init"),
     # a fixed parameter after initialisation

@@ -55,7 +55,7 @@ BAD_PARAMETERS = [
     ("prony.c2", 1.01, "prony.c2 = 1.01 is out of range: allowed range is [0, 1]"),
     ("frame.K3", math.nan, "frame.K3 = nan is out of range: allowed range is [0, inf)"),
     ("ogden.alpha2", math.inf, "ogden.alpha2 = inf is out of range: allowed range is a finite number"),
-    ("solver.h_max", -1.0, "solver.h_max = -1 is out of range: allowed range is [0, inf)"),
+    ("solver.h_max", -1.0, "solver.h_max = -1 is out of range: allowed range is 0 (no limit) or [2^-40 = 9.094947e-13, inf) s"),
 ]
 
 
@@ -122,7 +122,7 @@ def test_references_arrays_and_types(drv):
     assert drv.call("fmi2GetReal", (ctypes.c_uint * 1)(drv.vr["frame.enabled"]), ctypes.c_size_t(1), vals, *n) == ERROR
     assert any("is a Boolean, not a Real" in m for m in drv.messages(ERROR))
     assert drv.set_real({"F_a": 1.0}) == ERROR and any("F_a is an output" in m for m in drv.messages(ERROR))
-    assert drv.set_real({"state.u": 1.0}) == ERROR
+    assert drv.set_real({"state.q": 1.0}) == ERROR
     name = "fmi3GetString" if drv.v3 else "fmi2GetString"
     strings = (ctypes.c_char_p * 1)()
     assert drv.fn(name)(ctypes.c_void_p(drv.c), (ctypes.c_uint * 1)(1), ctypes.c_size_t(1), strings, *n) == ERROR
@@ -170,6 +170,15 @@ def test_quiet_unless_asked(interface):
                 d.set_real({"x": 0.025 + 1e-4 * t, "v": 1e-4, "V_B": 1000.0 * (k > 0)})
                 assert d.step(t, 0.05) in (OK, WARNING)
                 t += 0.05
+            if d.me:
+                # what fmpy's CVODE does: it evaluates past the communication
+                # point, then the inputs jump there: the FMU asks for a step
+                # event (logEvents), which it logs only when asked to
+                _, x = d.continuous_states()
+                d.derivatives_at(t + 0.01, x)
+                d.set_time(t)
+                d.set_real({"V_B": 2000.0})
+                assert d.completed_integrator_step() == (OK, True)
             assert (d.log == []) != on, d.log
         finally:
             d.free()

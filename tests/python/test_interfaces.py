@@ -232,8 +232,8 @@ def central_difference(drv: Driver, unknown: str, known: str, state_index: int |
     _, x = drv.continuous_states()
     _, nominal = drv.nominals()
     h = 1e-6 * max(abs(x[state_index]), nominal[state_index])
-    if drv.derivatives[state_index].derivative.name == "state.u":
-        # every quantity is linear or quadratic in the charge deficit: the central
+    if drv.derivatives[state_index].derivative.name == "state.q":
+        # every quantity is linear or quadratic in the charge: the central
         # difference is exact for a step far above rounding, a thousandth of the charge
         h = 1e-3 * abs(drv.get("q"))
     vals = []
