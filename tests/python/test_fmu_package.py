@@ -139,10 +139,9 @@ def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_roo
         # the inputs an output depends on (Model Exchange adds the states, checked in test_interfaces.py)
         deps[name_of[int(u.get("index"))]] = {name_of[int(i)] for i in u.get("dependencies", "").split()} & inputs
     assert list(deps) == outputs
-    # q: in Co-Simulation the charge does not jump with x; in Model Exchange the
-    # state is the charge deficit from k C(x) V_ref, so at a fixed state q moves
-    # with x: the one ModelStructure of both interfaces declares the dependency
-    expected = {"F_s": {"x", "a"}, "F_a": {"x", "a"}, "F_ve": {"x"}, "F_em": {"x"}, "F_f": {"x"}, "q": {"x"},
+    # q: the charge is a state in every interface (Model Exchange's state.q,
+    # Co-Simulation's solver state): no input moves it at an instant
+    expected = {"F_s": {"x", "a"}, "F_a": {"x", "a"}, "F_ve": {"x"}, "F_em": {"x"}, "F_f": {"x"}, "q": set(),
                 "i_B": {"V_B", "x"}, "V_DE": {"x"}, "C_DE": {"x"}, "lambda": {"x"}, "E_field": {"x"},
                 "E_B": set(), "W_em": set(), "P_B": {"V_B", "x"}}
     for name, want in expected.items():

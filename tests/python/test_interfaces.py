@@ -19,7 +19,6 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from deasim import Actuator, MotionProfile, VoltageProfile
-from deasim.scenarios import ramp_hold_motion, work_cycle_profiles
 from fmi_interfaces import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for,
                             value_of)
 from deasim.resources import default_parameters
@@ -108,40 +107,7 @@ def test_fmi3_binary_is_self_contained_and_exports_exactly_fmi3(fmu_path, tmp_pa
     assert symbols == set(FMI3_FUNCTIONS), sorted(symbols ^ set(FMI3_FUNCTIONS))
 
 
-# -- Model Exchange with fmpy's CVODE reproduces Co-Simulation -----------------------------
-
-
-@pytest.fixture
-def roomy_cvode(monkeypatch):
-    """fmpy's CVodeSolver allows 500 internal steps per output interval; at
-    tolerance 1e-10 the 94 us RC transient after a voltage step needs about
-    2,000 (the charge deficit is resolved to the tolerance, as Co-Simulation
-    resolves it): the limit is raised as a user of fmpy would."""
-    import fmpy.sundials
-
-    defaults = list(fmpy.sundials.CVodeSolver.__init__.__defaults__)
-    defaults[-1] = 10**7
-    monkeypatch.setattr(fmpy.sundials.CVodeSolver.__init__, "__defaults__", tuple(defaults))
-
-
-def me_against_cs(fmu_path: Path, interface: str, motion: MotionProfile, volts: VoltageProfile, dt: float,
-                  params: dict | None = None, tol: float = 1e-10) -> dict[str, float]:
-    """Worst difference of every output, as a fraction of its range, between
-    fmpy's simulate_fmu on Model Exchange and deasim's Co-Simulation run fed
-    the same input table."""
-    params = params or {}
-    with Actuator(fmu_path, tolerance=tol, **params) as act:
-        ref = act.run(motion, volts, dt=dt)
-        table = act.input_table(motion, volts, dt=dt)
-        outs = list(act.outputs)
-    res = simulate_fmu(str(fmu_for(interface, fmu_path)), fmi_type="ModelExchange", stop_time=float(ref["time"][-1]),
-                       output_interval=dt, input=table, relative_tolerance=tol, output=outs, start_values=params,
-                       logger=lambda *a: None)
-    # fmpy records an event's time twice; Co-Simulation reports the left limit there
-    res = res[np.r_[True, np.diff(res["time"]) > 0]]
-    idx = np.searchsorted(res["time"], ref["time"] - 1e-9)
-    np.testing.assert_allclose(res["time"][idx], ref["time"], rtol=0, atol=1e-9)
-    return {o: float(np.max(np.abs(res[o][idx] - ref[o]))) / max(float(np.ptp(ref[o])), 1e-300) for o in outs}
+# -- FMI 3 Co-Simulation equals FMI 2 (Model Exchange in stock fmpy: test_model_exchange_in_fmpy.py) --
 
 
 def random_acceleration(seed: int = 5) -> tuple[MotionProfile, VoltageProfile]:
@@ -155,36 +121,6 @@ def random_acceleration(seed: int = 5) -> tuple[MotionProfile, VoltageProfile]:
     volts = VoltageProfile(0.0).set(0.3, 5000.0).set(round(0.4 * motion.end_time, 2), 2000.0) \
         .set(round(0.7 * motion.end_time, 2), 6000.0)
     return motion, volts
-
-
-def ramp_hold_after_rest(speed: float) -> MotionProfile:
-    """The seed's ramp-hold test after 0.5 s at rest: a master's first input
-    is the state before t = 0 (fmpy holds a table's first row there), so a
-    jump of v at t = 0 itself would not reach both interfaces alike."""
-    ramp = ramp_hold_motion(speed)
-    motion = MotionProfile(ramp.x_start).hold(0.5)
-    for seg in ramp.segments:
-        motion._x = seg.x0
-        motion._append(seg.t1 - seg.t0, seg.v0, seg.a)
-    return motion
-
-
-CASES = {
-    "work-cycle": lambda: (*work_cycle_profiles(0.8 * MM, 6000.0, t_rest=0.5)[:2], {}),
-    "ramp-hold 1 mm/s, 4 kV": lambda: (ramp_hold_after_rest(1.0 * MM), VoltageProfile(4000.0), {"frame.enabled": False}),
-    "ramp-hold 10 mm/s, 0 V": lambda: (ramp_hold_after_rest(10.0 * MM), VoltageProfile(0.0), {"frame.enabled": False}),
-    "random acceleration": lambda: (*random_acceleration(), {}),
-}
-
-
-@pytest.mark.parametrize("interface", ["fmi2-me", "fmi3-me"])
-@pytest.mark.parametrize("case", list(CASES))
-def test_model_exchange_in_fmpy_reproduces_co_simulation(fmu_path, roomy_cvode, interface, case):
-    motion, volts, params = CASES[case]()
-    worst = me_against_cs(fmu_path, interface, motion, volts, 0.01 if "work" in case or "random" in case else 0.05, params)
-    name = max(worst, key=worst.get)
-    print(f"{interface}, {case}: worst {name} {worst[name]:.2g} of its range")
-    assert worst[name] <= 1e-6, {k: v for k, v in worst.items() if v > 1e-6}
 
 
 def test_fmi3_co_simulation_equals_fmi2_bit_for_bit(fmu_path, fmu3):
@@ -202,7 +138,11 @@ def test_fmi3_co_simulation_equals_fmi2_bit_for_bit(fmu_path, fmu3):
 
 # -- directional derivatives ------------------------------------------------------------------
 
-KNOWN_STEP = {"V_B": 1.0, "x": 1e-6, "v": 1e-6, "a": 1e-4}
+# x: at a held charge the source current i_B = (V_B - q / C_DE(x)) / R_E is a
+# small difference whose curvature in x, 6 V_DE / (R_E x^2), makes a 1e-6 m
+# central difference of R_E i_B^2 off by 1e-4; 1e-8 m brings that to 1e-8,
+# still 1e4 times above rounding
+KNOWN_STEP = {"V_B": 1.0, "x": 1e-8, "v": 1e-6, "a": 1e-4}
 
 
 def point(drv: Driver, V: float = 4500.0) -> None:
@@ -257,7 +197,7 @@ def test_directional_derivatives_are_the_finite_differences_and_agree_with_model
         knowns = inputs + (states if drv.me else [])
         real = {v.name for v in drv.md.modelVariables if v.type in ("Real", "Float64")}
         unknowns = [u for u in deps if u in real and (drv.me or not u.startswith("der("))]
-        checked = zero_declared = 0
+        checked = 0
         for u in unknowns:
             for k in knowns:
                 analytic = float(drv.dd([u], [k], [1.0])[0])
@@ -268,19 +208,14 @@ def test_directional_derivatives_are_the_finite_differences_and_agree_with_model
                     assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(drv.get(u)) if not u.startswith("der(") else 1.0), \
                         f"{u} depends on {k} ({fd:.3g}) but ModelStructure does not say so"
                     continue
-                if scale == 0.0:
-                    # declared for the other interface: in Co-Simulation the charge holds when x is set
-                    assert not drv.me and (u, k) == ("q", "x"), f"{u} is declared to depend on {k}, but does not"
-                    zero_declared += 1
-                    continue
+                assert scale > 0.0, f"{u} is declared to depend on {k}, but does not"
                 assert analytic == pytest.approx(fd, rel=1e-6, abs=1e-9 * scale), f"d {u} / d {k}: {analytic} vs {fd}"
                 checked += 1
         # a seed vector: the derivative is linear in it
         pair = drv.dd(["F_f", "i_B"], ["x", "V_B"], [2.0, -3.0])
         expect = 2.0 * drv.dd(["F_f", "i_B"], ["x"], [1.0]) - 3.0 * drv.dd(["F_f", "i_B"], ["V_B"], [1.0])
         np.testing.assert_allclose(pair, expect, rtol=1e-12)
-        print(f"{interface}: {checked} declared pairs agree with central differences to 1e-6"
-              + (f", {zero_declared} declared for Model Exchange only" if zero_declared else ""))
+        print(f"{interface}: {checked} declared pairs agree with central differences to 1e-6")
         assert checked >= (40 if drv.me else 20)
     finally:
         drv.free()

@@ -144,12 +144,17 @@ def test_small_oscillations_have_the_frequency_and_decay_of_the_linearisation(lo
         me.free()
     pair = eig[np.argmax(eig.imag)]
     omega_lin, sigma_lin = float(pair.imag), float(-pair.real)
-    # an independent estimate: the position FMU's stiffness dF_a/dx (Model Exchange, the film's states held)
+    # an independent estimate: the position FMU's stiffness dF_a/dx at constant
+    # voltage (the 0.3 ms RC time is short against the 36 ms period, so the
+    # charge follows k C_DE(x) V_B): the partial at the held charge (its
+    # Model Exchange state) plus dF_a/dq times dq/dx = k V_B dC_DE/dx
     pos = Driver(fmu_path, "fmi2-me")
     try:
         assert pos.init(inputs={"x": params["x_start"], "V_B": V}) == OK
-        K = float(pos.dd(["F_a"], ["x"], [1.0])[0])
         md = {v.name: v.start for v in pos.md.modelVariables}
+        k_div = float(md["elec.R_L"]) / (float(md["elec.R_E"]) + float(md["elec.R_L"]))
+        dq_dx = k_div * V * float(pos.dd(["C_DE"], ["x"], [1.0])[0])
+        K = float(pos.dd(["F_a"], ["x"], [1.0])[0]) + float(pos.dd(["F_a"], ["state.q"], [1.0])[0]) * dq_dx
     finally:
         pos.free()
     mass = float(md["frame.m_s"]) + float(md["film.m_eq"]) + params["load.m"]
@@ -340,7 +345,7 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
                 else:
                     i = states.index(kn)
                     h = 1e-6 * max(abs(x0[i]), nominal[i])
-                    if kn == "state.u":
+                    if kn == "state.q":
                         h = 1e-3 * abs(drv.get("q"))
                     vals = []
                     for s in (1, -1):

@@ -47,6 +47,7 @@ from fmpy import simulate_fmu
 from deasim.profiles import MotionProfile, VoltageProfile
 from deasim.scenarios import ramp_hold_motion, work_cycle_profiles
 from fmi_interfaces import OK, Driver, fmu_for
+from test_interfaces import random_acceleration
 
 MM = 1e-3
 ROW = 1e-3  # the tables' sampling interval
@@ -65,6 +66,7 @@ def _ramp_hold(speed_mm_s: float) -> tuple[MotionProfile, VoltageProfile, dict]:
 
 
 CASES = {
+    "random-acceleration": lambda: (*random_acceleration(), {}),
     "work-cycle-4kV": lambda: _work(4000.0),
     "work-cycle-6kV": lambda: _work(6000.0),
     "ramp-hold-1mm/s": lambda: _ramp_hold(1.0),
@@ -99,7 +101,7 @@ def windows(motion: MotionProfile, volts: VoltageProfile, dt: float) -> list[tup
     the stretches around the discontinuities, where the two interfaces can
     differ at all: the voltage switches and the velocity's corners."""
     end = max(motion.end_time, max(volts.breakpoints(), default=0.0))
-    if dt >= 1e-2 or EXPLORE:
+    if dt >= 1e-2 or EXPLORE or end <= 10.0:
         return [(0.0, end)]
     t_open = motion.segments[2].t1 if len(motion.segments) > 2 else end
     spans = [(0.0, min(1.2, end))]
