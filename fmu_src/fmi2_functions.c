@@ -10,31 +10,52 @@
 
 #include "instance.h"
 
-/* ---- which calls each interface allows in which mode (FMI 2.0, 4.2.4 and 3.2.3) ---- */
+/* ---- which calls each interface allows in which mode ----------------------------
+ * FMI 2.0.4, 3.2.3 (Model Exchange) and 4.2.4 (Co-Simulation), the tables of
+ * allowed calls, column by column: instantiated, Initialization Mode, Event
+ * Mode, Continuous-Time Mode, stepComplete, stepFailed, terminated (this FMU
+ * never is in stepInProgress or stepCanceled: fmi2DoStep never returns
+ * fmi2Pending).  A cell with a condition (1-8) is allowed here and the
+ * condition on the variable is the core's (settable, readable).  The tests
+ * hold these masks against the same tables written from the standard's text
+ * (tests/python/test_call_table.py). */
 
 #define CS INST_CS
 #define ME INST_ME
 #define BOTH INST_BOTH
 #define ALL_MODES MODE_ANY
+#define INITIALIZED (MODE_EVENT | MODE_CONTINUOUS | MODE_CS_RUNNING)
 
 typedef InstAllowed Allowed;
 
 static const Allowed A_SETUP = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_ENTER_INIT = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_EXIT_INIT = {BOTH, MODE_INIT};
-static const Allowed A_TERMINATE = {BOTH, MODE_INIT | MODE_RUNNING};
+/* ME: Event and Continuous-Time Mode; CS: stepComplete and stepFailed */
+static const Allowed A_TERMINATE = {BOTH, INITIALIZED};
 static const Allowed A_ANY = {BOTH, ALL_MODES};
-static const Allowed A_DO_STEP = {CS, MODE_CS_RUNNING}; /* also after fmi2Discard: retry from the same point */
+/* fmi2GetXXX: condition 2 in Initialization Mode, never in instantiated */
+static const Allowed A_GET = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
+/* fmi2SetReal: 1, 3, 4 and 5 (ME); 1, 3 and 6 (CS, stepComplete only) */
+static const Allowed A_SET_REAL = {BOTH, MODE_INSTANTIATED | MODE_INIT | MODE_EVENT | MODE_CONTINUOUS | MODE_STEP_COMPLETE};
+/* fmi2SetInteger, Boolean, String: not in Continuous-Time Mode */
+static const Allowed A_SET_DISCRETE = {BOTH, MODE_INSTANTIATED | MODE_INIT | MODE_EVENT | MODE_STEP_COMPLETE};
+static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
+/* Co-Simulation */
+static const Allowed A_DO_STEP = {CS, MODE_STEP_COMPLETE}; /* after fmi2Discard: fmi2SetFMUstate, then fmi2DoStep */
+static const Allowed A_CANCEL_STEP = {CS, 0};               /* stepInProgress only, never reached here */
 static const Allowed A_STATUS = {CS, MODE_CS_RUNNING | MODE_TERMINATED};
-static const Allowed A_SET_TIME = {ME, MODE_EVENT | MODE_CONTINUOUS};
+static const Allowed A_INPUT_DERIVATIVES = {CS, MODE_INSTANTIATED | MODE_INIT | MODE_STEP_COMPLETE};
+static const Allowed A_OUTPUT_DERIVATIVES = {CS, MODE_CS_RUNNING | MODE_TERMINATED};
+/* Model Exchange */
+static const Allowed A_SET_TIME = {ME, MODE_CONTINUOUS}; /* Event Mode (8) only for a pure discrete-time FMU */
 static const Allowed A_SET_STATES = {ME, MODE_CONTINUOUS};
 static const Allowed A_GET_STATES = {ME, MODE_INIT | MODE_ME_RUNNING | MODE_TERMINATED};
-static const Allowed A_DERIVATIVES = {ME, MODE_ME_RUNNING | MODE_TERMINATED};
+static const Allowed A_NOMINALS = {ME, MODE_INSTANTIATED | MODE_INIT | MODE_ME_RUNNING | MODE_TERMINATED};
 static const Allowed A_EVENT_MODE = {ME, MODE_EVENT | MODE_CONTINUOUS};
 static const Allowed A_NEW_DISCRETE = {ME, MODE_EVENT};
 static const Allowed A_CONTINUOUS = {ME, MODE_EVENT};
 static const Allowed A_COMPLETED_STEP = {ME, MODE_CONTINUOUS};
-static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
 
 /* FMI 2's names of the modes are the core's */
 static const char *mode_text(InstMode m) { return inst_mode_name(m); }
@@ -54,6 +75,19 @@ static int allowed(Instance *c, const char *fn, Allowed a) { return inst_allowed
             return fmi2Error;                                                                             \
         }                                                                                                 \
     } while (0)
+
+/* FMI 2 declares no variable at value reference 0 (FMI 3's time is there):
+ * a call that names it is refused like any undeclared reference. */
+static int declared(Instance *c, const char *fn, const fmi2ValueReference vr[], size_t n)
+{
+    for (size_t i = 0; i < n; ++i)
+        if (vr[i] == INST_TIME_VR) {
+            inst_log_error(c, "%s: value reference %u is not declared in this FMU (FMI 2 has no time variable; "
+                              "the model description lists the value references)", fn, vr[i]);
+            return 0;
+        }
+    return 1;
+}
 
 static fmi2Status status(InstStatus s)
 {
@@ -154,26 +188,27 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component component)
 
 /* ---- getters and setters ---------------------------------------------------------- */
 
-#define GETSET(fn, kind, ctype, core)                                                                           \
+#define GETSET(fn, kind, ctype, core, mask)                                                                     \
     FMI2_Export fmi2Status fn(fmi2Component component, const fmi2ValueReference vr[], size_t nvr, kind value[]) \
     {                                                                                                            \
-        CHECK(#fn, A_ANY);                                                                                       \
+        CHECK(#fn, mask);                                                                                        \
+        if (!declared(c, #fn, vr, nvr)) return fmi2Error;                                                        \
         CHECK_ARRAY(#fn, vr, nvr);                                                                               \
         CHECK_ARRAY(#fn, value, nvr);                                                                            \
         return status(core(c, #fn, vr, nvr, (ctype *)value));                                                     \
     }
 
-GETSET(fmi2GetReal, fmi2Real, double, inst_get_real)
-GETSET(fmi2GetInteger, fmi2Integer, int, inst_get_int)
-GETSET(fmi2GetBoolean, fmi2Boolean, int, inst_get_bool)
-GETSET(fmi2SetReal, const fmi2Real, const double, inst_set_real)
-GETSET(fmi2SetInteger, const fmi2Integer, const int, inst_set_int)
-GETSET(fmi2SetBoolean, const fmi2Boolean, const int, inst_set_bool)
+GETSET(fmi2GetReal, fmi2Real, double, inst_get_real, A_GET)
+GETSET(fmi2GetInteger, fmi2Integer, int, inst_get_int, A_GET)
+GETSET(fmi2GetBoolean, fmi2Boolean, int, inst_get_bool, A_GET)
+GETSET(fmi2SetReal, const fmi2Real, const double, inst_set_real, A_SET_REAL)
+GETSET(fmi2SetInteger, const fmi2Integer, const int, inst_set_int, A_SET_DISCRETE)
+GETSET(fmi2SetBoolean, const fmi2Boolean, const int, inst_set_bool, A_SET_DISCRETE)
 
 FMI2_Export fmi2Status fmi2GetString(fmi2Component component, const fmi2ValueReference vr[], size_t nvr,
                                      fmi2String value[])
 {
-    CHECK("fmi2GetString", A_ANY);
+    CHECK("fmi2GetString", A_GET);
     CHECK_ARRAY("fmi2GetString", vr, nvr);
     CHECK_ARRAY("fmi2GetString", value, nvr);
     return status(inst_no_such_variables(c, "fmi2GetString", "String", vr, nvr));
@@ -182,7 +217,7 @@ FMI2_Export fmi2Status fmi2GetString(fmi2Component component, const fmi2ValueRef
 FMI2_Export fmi2Status fmi2SetString(fmi2Component component, const fmi2ValueReference vr[], size_t nvr,
                                      const fmi2String value[])
 {
-    CHECK("fmi2SetString", A_ANY);
+    CHECK("fmi2SetString", A_SET_DISCRETE);
     CHECK_ARRAY("fmi2SetString", vr, nvr);
     CHECK_ARRAY("fmi2SetString", value, nvr);
     return status(inst_no_such_variables(c, "fmi2SetString", "String", vr, nvr));
@@ -238,6 +273,9 @@ FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component component, con
     CHECK_ARRAY("fmi2GetDirectionalDerivative", dvUnknown, nUnknown);
     CHECK_ARRAY("fmi2GetDirectionalDerivative", vKnown_ref, nKnown);
     CHECK_ARRAY("fmi2GetDirectionalDerivative", dvKnown, nKnown);
+    if (!declared(c, "fmi2GetDirectionalDerivative", vUnknown_ref, nUnknown) ||
+        !declared(c, "fmi2GetDirectionalDerivative", vKnown_ref, nKnown))
+        return fmi2Error;
     return status(inst_directional_derivative(c, "fmi2GetDirectionalDerivative", vUnknown_ref, nUnknown, vKnown_ref,
                                               nKnown, dvKnown, dvUnknown));
 }
@@ -255,7 +293,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component component, fmi2Real currentCommu
 
 FMI2_Export fmi2Status fmi2CancelStep(fmi2Component component)
 {
-    CHECK("fmi2CancelStep", A_ANY);
+    CHECK("fmi2CancelStep", A_CANCEL_STEP);
     inst_log_error(c, "fmi2CancelStep: fmi2DoStep never returns fmi2Pending here, there is nothing to cancel");
     return fmi2Error;
 }
@@ -264,7 +302,7 @@ FMI2_Export fmi2Status fmi2SetRealInputDerivatives(fmi2Component component, cons
                                                    const fmi2Integer order[], const fmi2Real value[])
 {
     (void)vr, (void)nvr, (void)order, (void)value;
-    CHECK("fmi2SetRealInputDerivatives", A_ANY);
+    CHECK("fmi2SetRealInputDerivatives", A_INPUT_DERIVATIVES);
     inst_log_error(c, "fmi2SetRealInputDerivatives: canInterpolateInputs is false; set the inputs v and a instead");
     return fmi2Error;
 }
@@ -273,7 +311,7 @@ FMI2_Export fmi2Status fmi2GetRealOutputDerivatives(fmi2Component component, con
                                                     size_t nvr, const fmi2Integer order[], fmi2Real value[])
 {
     (void)vr, (void)nvr, (void)order, (void)value;
-    CHECK("fmi2GetRealOutputDerivatives", A_ANY);
+    CHECK("fmi2GetRealOutputDerivatives", A_OUTPUT_DERIVATIVES);
     inst_log_error(c, "fmi2GetRealOutputDerivatives: maxOutputDerivativeOrder is 0");
     return fmi2Error;
 }
@@ -384,14 +422,14 @@ FMI2_Export fmi2Status fmi2SetContinuousStates(fmi2Component component, const fm
 
 FMI2_Export fmi2Status fmi2GetDerivatives(fmi2Component component, fmi2Real derivatives[], size_t nx)
 {
-    CHECK("fmi2GetDerivatives", A_DERIVATIVES);
+    CHECK("fmi2GetDerivatives", A_GET_STATES);
     CHECK_ARRAY("fmi2GetDerivatives", derivatives, nx);
     return status(inst_get_derivatives(c, "fmi2GetDerivatives", derivatives, nx));
 }
 
 FMI2_Export fmi2Status fmi2GetEventIndicators(fmi2Component component, fmi2Real eventIndicators[], size_t ni)
 {
-    CHECK("fmi2GetEventIndicators", A_DERIVATIVES);
+    CHECK("fmi2GetEventIndicators", A_GET_STATES);
     CHECK_ARRAY("fmi2GetEventIndicators", eventIndicators, ni);
     return status(inst_get_event_indicators(c, "fmi2GetEventIndicators", eventIndicators, ni));
 }
@@ -405,7 +443,7 @@ FMI2_Export fmi2Status fmi2GetContinuousStates(fmi2Component component, fmi2Real
 
 FMI2_Export fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component component, fmi2Real x_nominal[], size_t nx)
 {
-    CHECK("fmi2GetNominalsOfContinuousStates", A_GET_STATES);
+    CHECK("fmi2GetNominalsOfContinuousStates", A_NOMINALS);
     CHECK_ARRAY("fmi2GetNominalsOfContinuousStates", x_nominal, nx);
     return status(inst_get_nominals(c, "fmi2GetNominalsOfContinuousStates", x_nominal, nx));
 }

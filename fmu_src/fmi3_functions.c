@@ -17,22 +17,31 @@
 
 typedef InstAllowed Allowed;
 
-/* FMI 3.0, 3.2.5 and 4.2.7: which calls each interface allows in which mode */
-static const Allowed A_ANY = {BOTH, MODE_ANY};
+/* FMI 3.0's state machine: the "Allowed Function Calls" of each state, 2.3
+ * (the super state FMU State Settable; Instantiated, Initialization Mode, the
+ * super state Initialized, Event Mode, Terminated), 3.2.1 (Model Exchange's
+ * Continuous-Time Mode) and 4.2.1 (Co-Simulation's Step Mode, which a step
+ * returning fmi3Discard does not leave: "the computation may continue").
+ * The tests hold these masks against the same lists written from the
+ * standard's text (tests/python/test_call_table.py). */
+#define INITIALIZED (MODE_EVENT | MODE_CONTINUOUS | MODE_CS_RUNNING)
+static const Allowed A_ANY = {BOTH, MODE_ANY}; /* FMU State Settable: every state */
 static const Allowed A_ENTER_INIT = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_EXIT_INIT = {BOTH, MODE_INIT};
-static const Allowed A_TERMINATE = {BOTH, MODE_INIT | MODE_RUNNING};
-static const Allowed A_SET = {BOTH, MODE_INSTANTIATED | MODE_INIT | MODE_RUNNING};
+static const Allowed A_TERMINATE = {BOTH, INITIALIZED};
+static const Allowed A_GET = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
+static const Allowed A_SET = {BOTH, MODE_INSTANTIATED | MODE_INIT | INITIALIZED};
 static const Allowed A_DO_STEP = {CS, MODE_CS_RUNNING};
-static const Allowed A_SET_TIME = {ME, MODE_EVENT | MODE_CONTINUOUS};
+static const Allowed A_SET_TIME = {ME, MODE_CONTINUOUS};
 static const Allowed A_SET_STATES = {ME, MODE_CONTINUOUS};
+/* fmi3GetContinuousStates, ...StateDerivatives, ...EventIndicators, GetNominals... */
 static const Allowed A_GET_STATES = {ME, MODE_INIT | MODE_ME_RUNNING | MODE_TERMINATED};
-static const Allowed A_DERIVATIVES = {ME, MODE_ME_RUNNING | MODE_TERMINATED};
-static const Allowed A_EVENT_MODE = {ME, MODE_EVENT | MODE_CONTINUOUS};
+static const Allowed A_COUNTS = {ME, MODE_INSTANTIATED | MODE_EVENT};
+static const Allowed A_EVENT_MODE = {ME, MODE_CONTINUOUS};
 static const Allowed A_UPDATE_DISCRETE = {ME, MODE_EVENT};
 static const Allowed A_CONTINUOUS = {ME, MODE_EVENT};
 static const Allowed A_COMPLETED_STEP = {ME, MODE_CONTINUOUS};
-static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
+static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
 
 static const char *mode_text(InstMode m)
 {
@@ -199,7 +208,7 @@ FMI3_Export fmi3Status fmi3Reset(fmi3Instance instance)
 FMI3_Export fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                                       size_t nValueReferences, fmi3Float64 values[], size_t nValues)
 {
-    CHECK("fmi3GetFloat64", A_ANY);
+    CHECK("fmi3GetFloat64", A_GET);
     CHECK_ARRAY("fmi3GetFloat64", valueReferences, nValueReferences);
     CHECK_ARRAY("fmi3GetFloat64", values, nValues);
     CHECK_SCALARS("fmi3GetFloat64", nValueReferences, nValues);
@@ -219,7 +228,7 @@ FMI3_Export fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueRefe
 FMI3_Export fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                                     size_t nValueReferences, fmi3Int32 values[], size_t nValues)
 {
-    CHECK("fmi3GetInt32", A_ANY);
+    CHECK("fmi3GetInt32", A_GET);
     CHECK_ARRAY("fmi3GetInt32", valueReferences, nValueReferences);
     CHECK_ARRAY("fmi3GetInt32", values, nValues);
     CHECK_SCALARS("fmi3GetInt32", nValueReferences, nValues);
@@ -242,7 +251,7 @@ FMI3_Export fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueRefere
 FMI3_Export fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                                       size_t nValueReferences, fmi3Boolean values[], size_t nValues)
 {
-    CHECK("fmi3GetBoolean", A_ANY);
+    CHECK("fmi3GetBoolean", A_GET);
     CHECK_ARRAY("fmi3GetBoolean", valueReferences, nValueReferences);
     CHECK_ARRAY("fmi3GetBoolean", values, nValues);
     CHECK_SCALARS("fmi3GetBoolean", nValueReferences, nValues);
@@ -280,7 +289,7 @@ FMI3_Export fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueRefe
                               size_t nValueReferences, ctype values[], size_t nValues)                        \
     {                                                                                                         \
         (void)values, (void)nValues;                                                                          \
-        CHECK(#fn, A_ANY);                                                                                    \
+        CHECK(#fn, A_GET);                                                                                    \
         CHECK_ARRAY(#fn, valueReferences, nValueReferences);                                                  \
         return status(inst_no_such_variables(c, #fn, tname, valueReferences, nValueReferences));              \
     }
@@ -289,7 +298,7 @@ FMI3_Export fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueRefe
                               size_t nValueReferences, const ctype values[], size_t nValues)                  \
     {                                                                                                         \
         (void)values, (void)nValues;                                                                          \
-        CHECK(#fn, A_ANY);                                                                                    \
+        CHECK(#fn, A_SET);                                                                                     \
         CHECK_ARRAY(#fn, valueReferences, nValueReferences);                                                  \
         return status(inst_no_such_variables(c, #fn, tname, valueReferences, nValueReferences));              \
     }
@@ -317,7 +326,7 @@ FMI3_Export fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueRefer
                                      size_t nValueReferences, size_t valueSizes[], fmi3Binary values[], size_t nValues)
 {
     (void)valueSizes, (void)values, (void)nValues;
-    CHECK("fmi3GetBinary", A_ANY);
+    CHECK("fmi3GetBinary", A_GET);
     CHECK_ARRAY("fmi3GetBinary", valueReferences, nValueReferences);
     return status(inst_no_such_variables(c, "fmi3GetBinary", "Binary", valueReferences, nValueReferences));
 }
@@ -327,7 +336,7 @@ FMI3_Export fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueRefer
                                      size_t nValues)
 {
     (void)valueSizes, (void)values, (void)nValues;
-    CHECK("fmi3SetBinary", A_ANY);
+    CHECK("fmi3SetBinary", A_SET);
     CHECK_ARRAY("fmi3SetBinary", valueReferences, nValueReferences);
     return status(inst_no_such_variables(c, "fmi3SetBinary", "Binary", valueReferences, nValueReferences));
 }
@@ -596,7 +605,7 @@ FMI3_Export fmi3Status fmi3SetContinuousStates(fmi3Instance instance, const fmi3
 FMI3_Export fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, fmi3Float64 derivatives[],
                                                          size_t nContinuousStates)
 {
-    CHECK("fmi3GetContinuousStateDerivatives", A_DERIVATIVES);
+    CHECK("fmi3GetContinuousStateDerivatives", A_GET_STATES);
     CHECK_ARRAY("fmi3GetContinuousStateDerivatives", derivatives, nContinuousStates);
     return status(inst_get_derivatives(c, "fmi3GetContinuousStateDerivatives", derivatives, nContinuousStates));
 }
@@ -604,7 +613,7 @@ FMI3_Export fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, 
 FMI3_Export fmi3Status fmi3GetEventIndicators(fmi3Instance instance, fmi3Float64 eventIndicators[],
                                               size_t nEventIndicators)
 {
-    CHECK("fmi3GetEventIndicators", A_DERIVATIVES);
+    CHECK("fmi3GetEventIndicators", A_GET_STATES);
     CHECK_ARRAY("fmi3GetEventIndicators", eventIndicators, nEventIndicators);
     return status(inst_get_event_indicators(c, "fmi3GetEventIndicators", eventIndicators, nEventIndicators));
 }
@@ -627,7 +636,7 @@ FMI3_Export fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, 
 
 FMI3_Export fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t *nEventIndicators)
 {
-    CHECK("fmi3GetNumberOfEventIndicators", A_ANY);
+    CHECK("fmi3GetNumberOfEventIndicators", A_COUNTS);
     CHECK_ARRAY("fmi3GetNumberOfEventIndicators", nEventIndicators, 1);
     *nEventIndicators = inst_number_of_event_indicators();
     return fmi3OK;
@@ -635,7 +644,7 @@ FMI3_Export fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, siz
 
 FMI3_Export fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nContinuousStates)
 {
-    CHECK("fmi3GetNumberOfContinuousStates", A_ANY);
+    CHECK("fmi3GetNumberOfContinuousStates", A_COUNTS);
     CHECK_ARRAY("fmi3GetNumberOfContinuousStates", nContinuousStates, 1);
     *nContinuousStates = inst_number_of_states();
     return fmi3OK;
