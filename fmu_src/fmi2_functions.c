@@ -192,9 +192,9 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component component)
     FMI2_Export fmi2Status fn(fmi2Component component, const fmi2ValueReference vr[], size_t nvr, kind value[]) \
     {                                                                                                            \
         CHECK(#fn, mask);                                                                                        \
-        if (!declared(c, #fn, vr, nvr)) return fmi2Error;                                                        \
         CHECK_ARRAY(#fn, vr, nvr);                                                                               \
         CHECK_ARRAY(#fn, value, nvr);                                                                            \
+        if (!declared(c, #fn, vr, nvr)) return fmi2Error;                                                        \
         return status(core(c, #fn, vr, nvr, (ctype *)value));                                                     \
     }
 

@@ -582,7 +582,14 @@ InstStatus inst_get_real(Instance *c, const char *fn, const unsigned vr[], size_
         }
         if (v->causality == VC_LOCAL) {
             if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
-            if (local_value(c, v, &value[i]) != 0 || !isfinite(value[i])) {
+            int refused = local_value(c, v, &value[i]) != 0;
+            if (!refused && !isfinite(value[i])) {
+                /* a rate that overflows at this point: say so, with where */
+                snprintf(c->msg, sizeof c->msg, "it would be %g at t = %s s, not finite: the model leaves its "
+                         "domain there", value[i], TXT_NUM(c->s.time));
+                refused = 1;
+            }
+            if (refused) {
                 LOG_WARN(c, "%s: %s is not available here: %s", fn, v->name, c->msg);
                 value[i] = 0.0;
                 status = INST_WARNING;

@@ -10,8 +10,36 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 
 from fmi_driver import RawFMU  # noqa: E402
+import hypothesis_profiles  # noqa: E402,F401  (the ci or explore profile)
 
 from deasim.resources import default_fmu_path  # noqa: E402
+
+
+def pytest_configure(config) -> None:
+    """deasim's own instances report what the FMU logs to the same collector."""
+    import deasim.fmu
+    from fmi_interfaces import WITHOUT_REASON, empty_reason
+
+    logged = deasim.fmu.CoSimInstance._log3
+
+    def checked(self, env, status, category, message):  # type: ignore[no-untyped-def]
+        logged(self, env, status, category, message)
+        if empty_reason(self.messages[-1][2]):
+            WITHOUT_REASON.append(self.messages[-1][2])
+
+    deasim.fmu.CoSimInstance._log3 = checked
+
+
+@pytest.fixture(autouse=True)
+def every_message_gives_its_reason():
+    """No message the FMU logs during a test ends at a colon: each says why
+    (fmi_interfaces.WITHOUT_REASON collects them from every driver)."""
+    from fmi_interfaces import WITHOUT_REASON
+
+    before = len(WITHOUT_REASON)
+    yield
+    new = WITHOUT_REASON[before:]
+    assert not new, f"messages without their reason: {new}"
 
 
 @pytest.fixture(scope="session")

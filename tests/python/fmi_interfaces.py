@@ -10,6 +10,7 @@ reports fmi2Discard when the FMU refuses an evaluation."""
 from __future__ import annotations
 
 import ctypes
+import re
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -45,6 +46,17 @@ _libc = ctypes.CDLL(None)
 _libc.calloc.restype = ctypes.c_void_p
 _libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
 _libc.free.argtypes = [ctypes.c_void_p]
+
+
+# Messages of the FMU whose reason is empty ("...: " with nothing after the
+# colon), collected from every driver; conftest fails the test that logged one.
+WITHOUT_REASON: list[str] = []
+_EMPTY_REASON = re.compile(r":\s*($|[;,)\]])")
+
+
+def empty_reason(message: str) -> bool:
+    """A colon followed by nothing (or by closing punctuation): a reason left out."""
+    return bool(_EMPTY_REASON.search(message))
 
 
 def fmu_for(interface: str, fmi2_path: Path) -> Path:
@@ -93,10 +105,15 @@ class Driver:
 
     # -- logging ---------------------------------------------------------------------
     def _on_log2(self, env: Any, inst: bytes, status: int, cat: bytes, msg: bytes) -> None:
-        self.log.append((status, cat.decode(), msg.decode()))
+        self._record(status, cat.decode(), msg.decode())
 
     def _on_log3(self, env: Any, status: int, cat: bytes, msg: bytes) -> None:
-        self.log.append((status, cat.decode(), msg.decode()))
+        self._record(status, cat.decode(), msg.decode())
+
+    def _record(self, status: int, category: str, message: str) -> None:
+        self.log.append((status, category, message))
+        if empty_reason(message):
+            WITHOUT_REASON.append(message)
 
     def messages(self, min_status: int = 0) -> list[str]:
         return [m for s, _, m in self.log if s >= min_status]
@@ -408,6 +425,16 @@ class Driver:
         return np.array(out[:])
 
     # -- FMU states ----------------------------------------------------------------------
+    def recover(self, saved: ctypes.c_void_p) -> int:
+        """What a master does after a step returned fmi2Discard to go on: FMI 2
+        Co-Simulation is in stepFailed, where only restoring a state taken
+        before the step leads back (FMI 2.0.4, 4.2.4: fmi2DoStep and fmi2SetXXX
+        are not allowed there, fmi2SetFMUstate is); FMI 3 stays in Step Mode
+        ("the computation may continue", FMI 3.0, 4.2.1)."""
+        if self.v3 or self.me:
+            return OK
+        return self.set_state(saved)
+
     def get_state(self) -> ctypes.c_void_p:
         s = ctypes.c_void_p()
         assert self.call("fmi2GetFMUstate", ctypes.byref(s)) == OK

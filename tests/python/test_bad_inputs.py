@@ -141,17 +141,25 @@ def run_case(case: Case, fmu_path: str, queue: Any) -> None:
             assert set_param(k, v)(f) == OK, f.messages()
         assert f.call("fmi2EnterInitializationMode") == OK
         f.set_real(case.inputs)
+    saved = None
     if case.mode == "running":
         assert f.call("fmi2ExitInitializationMode") == OK, f.messages()
+        saved = f.get_state()
     status = case.action(f)
     # outputs are readable whatever happened, and never NaN
     outputs = f.get_real(OUTPUTS) if case.mode == "running" else []
-    # the instance survives a refused call: a valid step still works afterwards
+    # the instance survives a refused call: a valid step still works afterwards,
+    # after fmi2Discard from the state taken before (FMI 2.0.4, 4.2.4: in
+    # stepFailed fmi2DoStep is not allowed, fmi2SetFMUstate is)
     survives = True
     if case.mode == "running" and status in (ERROR, DISCARD):
+        if status == DISCARD:
+            assert f.set_state(saved) == OK, f.messages()
         f.set_real({"x": 0.02, "V_B": 0.0, "v": 0.0, "a": 0.0})
         _, t_now = f.real_status()
         survives = f.step(t_now, 0.01) in (OK, WARNING)
+    if saved is not None:
+        f.free_state(saved)
     queue.put((status, f.log, outputs, survives))
     f.free()
 

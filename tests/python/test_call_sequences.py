@@ -9,9 +9,9 @@ crash, and no output may ever be NaN."""
 from __future__ import annotations
 
 import math
-import os
 
 from hypothesis import HealthCheck, settings
+from hypothesis_profiles import examples
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
@@ -148,8 +148,7 @@ class FMICalls(RuleBasedStateMachine):
 
 
 # CI replays a fixed set of sequences (a landing must not depend on luck);
-# DEASIM_HYPOTHESIS_RANDOM=1 explores new ones
-FMICalls.TestCase.settings = settings(max_examples=150, stateful_step_count=30, deadline=None,
-                                      derandomize=not os.environ.get("DEASIM_HYPOTHESIS_RANDOM"),
+# the profile (hypothesis_profiles.py) fixes the search in CI; DEASIM_HYPOTHESIS_EXPLORE=1 explores
+FMICalls.TestCase.settings = settings(max_examples=examples(150), stateful_step_count=30,
                                       suppress_health_check=[HealthCheck.too_slow])
 test_fmi_call_sequences = FMICalls.TestCase

@@ -25,7 +25,7 @@ Mode) are refused in every state, with the capability named.
 from __future__ import annotations
 
 import ctypes
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import pytest

@@ -12,12 +12,13 @@ from __future__ import annotations
 import ctypes
 import math
 import multiprocessing as mp
-import os
 import threading
 from typing import Any, Callable
 
 import pytest
 from hypothesis import HealthCheck, settings
+
+from hypothesis_profiles import examples
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
@@ -25,7 +26,6 @@ from deasim.resources import default_fmu_path
 from fmi_interfaces import DISCARD, ERROR, INTERFACES, OK, WARNING, Driver
 
 FMU = default_fmu_path()
-DERANDOMIZE = not os.environ.get("DEASIM_HYPOTHESIS_RANDOM")
 OUTPUTS = ["F_a", "F_f", "F_ve", "F_em", "F_s", "q", "V_DE", "i_B", "C_DE", "lambda", "E_field", "P_B", "W_es"]
 
 
@@ -62,11 +62,12 @@ BAD_PARAMETERS = [
 @pytest.mark.parametrize("name,value,fragment", BAD_PARAMETERS, ids=[b[0] for b in BAD_PARAMETERS])
 def test_a_parameter_out_of_range_is_refused_with_its_name_value_and_range(drv, name, value, fragment):
     assert drv.setup() == OK
-    before = drv.get(name)
     assert drv.set_real({name: value}) == ERROR
     assert any(fragment in m for m in drv.messages(ERROR)), drv.messages()
-    assert drv.get(name) == before
-    assert drv.enter_init() == OK and drv.exit_init() == OK
+    # read back in Initialization Mode (no fmi2GetReal in instantiated, FMI 2.0.4's tables)
+    assert drv.enter_init() == OK
+    assert drv.get(name) == float(drv.var[name].start)
+    assert drv.exit_init() == OK
 
 
 @pytest.mark.parametrize("params,inputs,fragment", [
@@ -94,10 +95,13 @@ def test_inputs_leaving_the_domain_are_refused_in_a_step_and_the_instance_goes_o
     assert drv.init(inputs={"x": 0.02}) == OK
     drv.set_real({"x": 0.02})
     assert drv.step(0.0, 0.05) == OK
+    saved = drv.get_state()
     drv.set_real({"x": 0.2})
     assert drv.step(0.05, 0.05) == DISCARD
     assert any("input x = 0.2 m is out of range" in m for m in drv.messages(DISCARD)), drv.messages()
     assert drv.real_status() == (OK, pytest.approx(0.05))
+    assert drv.recover(saved) == OK
+    drv.free_state(saved)
     drv.set_real({"x": 0.021})
     assert drv.step(0.05, 0.05) == OK and finite_outputs(drv)
 
@@ -421,7 +425,25 @@ def machine_for(interface: str) -> type:
 @pytest.mark.parametrize("iface", INTERFACES)
 def test_random_call_sequences_agree_with_a_twin(iface):
     machine = machine_for(iface)
-    machine.TestCase.settings = settings(max_examples=25 if iface.endswith("me") else 60, stateful_step_count=20,
-                                         deadline=None, derandomize=DERANDOMIZE,
+    machine.TestCase.settings = settings(max_examples=examples(25 if iface.endswith("me") else 60),
+                                         stateful_step_count=20,
                                          suppress_health_check=[HealthCheck.too_slow])
     machine.TestCase("runTest").runTest()
+
+
+@pytest.mark.parametrize("iface", INTERFACES)
+def test_the_sequence_that_once_failed_a_fresh_clone(iface):
+    """Kept as an explicit example: start, enter_init, exit_init, step(0.01),
+    enter_init (refused), step(0.01).  The refused fmi2SetupExperiment inside
+    enter_init moved the tests' driver's clock back to 0 (not the FMU's), so
+    the next Model Exchange step ran from the wrong time: the driver now
+    moves its clock only when the FMU takes the call."""
+    m = machine_for(iface)()
+    m.start()
+    try:
+        for rule in (m.enter_init, m.exit_init, lambda: m.step(h=0.01), m.enter_init, lambda: m.step(h=0.01)):
+            m.same_and_finite()
+            rule()
+        m.same_and_finite()
+    finally:
+        m.teardown()

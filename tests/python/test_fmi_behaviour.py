@@ -62,11 +62,10 @@ def test_initial_state_is_electrical_steady_state(raw):
 ])
 def test_parameter_out_of_range_is_refused_with_its_name_value_and_range(raw, name, value, fragment):
     assert raw.setup() == OK
-    before = raw.get(name)
     assert raw.set_real({name: value}) == ERROR
     assert any(fragment in m for m in raw.messages(ERROR)), raw.messages()
-    assert raw.get(name) == before  # not stored; the instance goes on
     assert raw.call("fmi2EnterInitializationMode") == OK
+    assert raw.get(name) == float(raw.var[name].start)  # not stored; the instance goes on
     assert raw.call("fmi2ExitInitializationMode") == OK
 
 
@@ -97,6 +96,7 @@ def test_fixed_parameter_cannot_change_after_initialization(raw):
 def test_input_leaving_the_domain_discards_the_step_and_stays(raw):
     assert raw.init(inputs={"x": 0.02}) == OK
     run_steps(raw, 0.0, 5, 0.01, 0.02)
+    saved = raw.get_state()
     # moving out of the frame's reach (it ends at r_r + r_c = 108.9 mm) within the step
     assert raw.set_real({"x": 0.108, "v": 1.0}) == OK
     assert raw.step(0.05, 0.01) == DISCARD
@@ -104,7 +104,12 @@ def test_input_leaving_the_domain_discards_the_step_and_stays(raw):
     assert raw.real_status() == (OK, pytest.approx(0.05))
     assert raw.bool_status() == (OK, False)
     assert all(math.isfinite(v) for v in raw.get_real(["F_a", "F_f", "q", "i_B"]))
-    # the caller can retry from the same point with valid inputs
+    # stepFailed (FMI 2.0.4, 4.2.4): neither inputs nor a step are taken until a
+    # state taken before the step is restored; then the caller goes on from there
+    assert raw.set_real({"x": 0.02, "v": 0.0}) == ERROR and raw.step(0.05, 0.01) == ERROR
+    assert any("fmi2DoStep is not allowed in mode 'step failed'" in m for m in raw.messages(ERROR)), raw.messages()
+    assert raw.set_state(saved) == OK
+    raw.free_state(saved)
     assert raw.set_real({"x": 0.02, "v": 0.0}) == OK
     assert raw.step(0.05, 0.01) == OK
     assert raw.real_status() == (OK, pytest.approx(0.06))
@@ -112,11 +117,14 @@ def test_input_leaving_the_domain_discards_the_step_and_stays(raw):
 
 def test_non_finite_input_is_never_a_silent_nan(raw):
     assert raw.init(inputs={"x": 0.02}) == OK
+    saved = raw.get_state()
     good = raw.get_real(["F_a", "i_B"])
     assert raw.set_real({"x": math.nan}) == WARNING
     assert raw.get_real(["F_a", "i_B"]) == good
     assert raw.step(0.0, 0.01) == DISCARD
     assert any("input x = nan" in m for m in raw.messages(DISCARD))
+    assert raw.recover(saved) == OK
+    raw.free_state(saved)
     assert raw.set_real({"x": 0.02, "V_B": math.inf}) == WARNING
     assert raw.step(0.0, 0.01) == DISCARD
     assert any("input V_B = inf" in m for m in raw.messages(DISCARD))
@@ -214,7 +222,9 @@ def test_model_exchange_and_unprovided_functions_return_error_with_a_message(raw
     seed, sens = (ctypes.c_double * 1)(1.0), (ctypes.c_double * 1)()
     assert raw.call("fmi2GetDirectionalDerivative", unknown, ctypes.c_size_t(1), known, ctypes.c_size_t(1), seed, sens) == ERROR
     msgs = raw.messages(ERROR)
-    assert any("Co-Simulation only" in m for m in msgs) and any("nothing to cancel" in m for m in msgs)
+    # fmi2CancelStep belongs to stepInProgress (FMI 2.0.4, 4.2.4), where this FMU never is
+    assert any("Co-Simulation only" in m for m in msgs)
+    assert any("fmi2CancelStep is not allowed in mode 'step complete'" in m for m in msgs)
     assert raw.step(0.0, 0.1) == OK  # and the instance is unharmed
 
 

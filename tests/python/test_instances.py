@@ -3,11 +3,12 @@ solver failure."""
 
 from __future__ import annotations
 
-import os
 import threading
 
 import numpy as np
 from hypothesis import given, settings
+
+from hypothesis_profiles import examples
 from hypothesis import strategies as st
 
 from deasim.resources import default_fmu_path
@@ -68,7 +69,7 @@ def test_two_instances_in_two_threads_give_their_solo_results():
     assert got == expected
 
 
-@settings(max_examples=25, deadline=None, derandomize=not os.environ.get("DEASIM_HYPOTHESIS_RANDOM"))
+@settings(max_examples=examples(25))
 @given(k_save=st.integers(0, 120), n_more=st.integers(1, 60), V=st.sampled_from([0.0, 2500.0, 4000.0]))
 def test_state_round_trips_at_random_points_are_bit_for_bit(k_save, n_more, V):
     f = RawFMU(default_fmu_path())
@@ -105,7 +106,10 @@ def test_state_round_trips_at_random_points_are_bit_for_bit(k_save, n_more, V):
 def test_solver_failure_discards_and_stays_at_the_start_of_the_step():
     f = RawFMU(default_fmu_path())
     try:
-        assert f.init(params={"solver.max_steps": 3}, inputs={"x": 0.02}) == OK
+        # 30 internal steps per doStep: far too few for the charging after a
+        # voltage step within 0.5 s, enough for the retries, each of which
+        # starts the solver afresh from a restored state
+        assert f.init(params={"solver.max_steps": 30}, inputs={"x": 0.02}) == OK
         f.set_real({"x": 0.02, "V_B": 0.0})
         assert f.step(0.0, 0.01) == OK
         before = f.get_real(NAMES)
@@ -119,12 +123,20 @@ def test_solver_failure_discards_and_stays_at_the_start_of_the_step():
         # the state is where it was (i_B follows the new V_B input at once, as it should)
         state_names = [n for n in NAMES if n != "i_B"]
         assert f.get_real(state_names) == [v for n, v in zip(NAMES, before) if n != "i_B"]
-        # retry with smaller steps until it goes through, as a master would
+        # retry with smaller steps until it goes through, as an FMI 2 master
+        # would: restore the state taken before the step (stepFailed allows
+        # only that, FMI 2.0.4, 4.2.4), then step again
+        st_, s0 = f.deserialize(blob_before)
+        assert st_ == OK and f.set_state(s0) == OK
+        f.free_state(s0)
+        f.set_real({"x": 0.02, "V_B": 4000.0})
         t, h, done = 0.01, 0.5, 0
         while t < 0.51 - 1e-12 and done < 10000:
             step = min(h, 0.51 - t)
+            saved = f.get_state()
             st_ = f.step(t, step)
             if st_ == DISCARD:
+                assert f.set_state(saved) == OK
                 h /= 4
                 assert h > 1e-12
             else:
@@ -132,6 +144,7 @@ def test_solver_failure_discards_and_stays_at_the_start_of_the_step():
                 t += step
                 h *= 2
                 done += 1
+            f.free_state(saved)
         assert t >= 0.51 - 1e-12
         assert done > 1 and f.get("q") > 0.99 * before[2] + 1e-9
         # the state at the failed step's start equals the one saved before it
@@ -154,7 +167,12 @@ def test_solver_failure_matches_a_smooth_run_after_retries():
                 assert n < 20000, "the retries do not converge"
                 f.set_real({"x": 0.02, "V_B": 4000.0})
                 step = min(h, 1.0 - t)
-                if f.step(t, step) == DISCARD:
+                saved = f.get_state()
+                failed = f.step(t, step) == DISCARD
+                if failed:
+                    assert f.set_state(saved) == OK  # back from stepFailed (FMI 2.0.4, 4.2.4)
+                f.free_state(saved)
+                if failed:
                     h /= 2
                     continue
                 t += step

@@ -14,6 +14,8 @@ import struct
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, given, settings
+
+from hypothesis_profiles import examples
 from hypothesis import strategies as st
 
 from deasim import MotionProfile, VoltageProfile
@@ -24,7 +26,6 @@ from deasim.resources import default_parameters
 
 PARAMS = default_parameters()
 FMU = default_fmu_path()
-DERANDOMIZE = not os.environ.get("DEASIM_HYPOTHESIS_RANDOM")
 
 
 def real_outputs(f: RawFMU) -> list[str]:
@@ -203,6 +204,7 @@ def test_overflowing_inputs_warn_in_get_and_are_discarded_in_a_step(inputs, frag
     try:
         p = {"frame.enabled": "x" not in inputs, "frame.m_s": 1e2}
         assert f.init(params=p, inputs={"x": 0.02}) == OK
+        saved = f.get_state()
         good = read_all(f)[1]
         f.set_real(inputs)
         status, values = read_all(f)
@@ -212,6 +214,8 @@ def test_overflowing_inputs_warn_in_get_and_are_discarded_in_a_step(inputs, frag
         assert f.step(0.0, 0.01) == DISCARD
         assert any(fragment in m for m in f.messages(DISCARD)), f.messages()
         assert f.real_status() == (OK, 0.0)
+        assert f.recover(saved) == OK
+        f.free_state(saved)
         f.set_real({"x": 0.02, "v": 0.0, "a": 0.0, "V_B": 0.0})
         assert f.step(0.0, 0.01) == OK
         assert_never_nan_behind_ok(f, OK, "after the recovery")
@@ -225,10 +229,13 @@ def test_a_step_whose_energy_integral_overflows_is_discarded_not_ok():
     f = RawFMU(FMU)
     try:
         assert f.init(params={"frame.enabled": False, "elec.R_E": 1.0, "elec.R_L": 1.0}, inputs={"x": 0.02}) == OK
+        saved = f.get_state()
         f.set_real({"V_B": 1e160})
         assert f.step(0.0, 1.0) == DISCARD
         msg = next(m for m in f.messages(DISCARD) if "input V_B = 1e+160 V is out of range" in m)
         limit = float(msg.split("allowed range is [-")[1].split(",")[0])
+        assert f.recover(saved) == OK
+        f.free_state(saved)
         f.set_real({"V_B": 0.9 * limit})  # the source power V_B^2 / (R_E + R_L) is finite, ~ 2^1000 W
         assert f.step(0.0, 1e-3) in (OK, WARNING)
         assert_never_nan_behind_ok(f, OK, "after a short step at the limit")
@@ -312,7 +319,7 @@ def test_a_forged_non_finite_solver_state_is_refused(saved):
     assert any("not finite" in m for m in f.messages(ERROR)), f.messages(ERROR)[-2:]
 
 
-@settings(max_examples=150, deadline=None, derandomize=DERANDOMIZE, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=examples(150), suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(offset=st.integers(0, 10_000), raw=st.binary(min_size=1, max_size=8))
 def test_any_edited_state_is_refused_or_restores_to_finite_outputs(saved, offset, raw):
     """Bytes changed anywhere in the payload, checksum recomputed: the FMU
@@ -465,7 +472,7 @@ STEP = st.one_of(st.floats(-4, 0), st.floats(-12, 6)).map(lambda e: 10.0 ** e)
 CASES = int(os.environ.get("DEASIM_NAN_CASES", "1000"))
 
 
-@settings(max_examples=CASES, deadline=None, derandomize=DERANDOMIZE, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=CASES, suppress_health_check=[HealthCheck.too_slow])
 @given(params=PARAM_SETS, x0=POSITION, V0=VOLTAGE,
        steps=st.lists(st.tuples(POSITION, VOLTAGE, VELOCITY, ACCELERATION, STEP), min_size=1, max_size=5))
 def test_random_parameters_and_inputs_never_give_a_nan_behind_ok(params, x0, V0, steps):
