@@ -125,6 +125,12 @@ foreach(t film_electrical film_qlv frame dea_model load_model)
   add_test(NAME c_${t} COMMAND test_${t})
 endforeach()
 
+# The CVODE driver's limits, read back from CVODE.
+add_executable(test_cvode_driver tests/c/test_cvode_driver.c)
+target_link_libraries(test_cvode_driver PRIVATE dea_solver)
+target_include_directories(test_cvode_driver PRIVATE tests/c)
+add_test(NAME c_cvode_driver COMMAND test_cvode_driver)
+
 # Benchmark: fmi2DoStep timed from C through dlopen (not a test).
 add_executable(bench_dostep bench/bench_dostep.c ${CMAKE_BINARY_DIR}/generated/ConstantForceDEA/token.c)
 target_include_directories(bench_dostep PRIVATE ${FMI_HEADERS_DIR} fmu_src)

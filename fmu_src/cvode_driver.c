@@ -236,6 +236,7 @@ static const double GL_W[GL_POINTS] = {1.0, 1.0};
 /* Adds the quadratures gained over [t0, t1], within CVODE's last internal step. */
 static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
 {
+    if (s->problem.n_quad == 0) return 0;
     const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
     for (int k = 0; k < GL_POINTS; ++k) {
         const double t = mid + half * GL_X[k];
@@ -305,6 +306,18 @@ int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *r
     for (int i = 0; i < n; ++i) y[i] = yv[i];
     for (int i = 0; i < nq; ++i) y[n + i] = q[i];
     return 0;
+}
+
+SolverTrace solver_trace(const Solver *s)
+{
+    SolverTrace tr = {0.0, 0, 0, 0};
+    sunrealtype h = 0.0;
+    long nef = 0, ncf = 0;
+    if (CVodeGetLastStep(s->cvode, &h) == CV_SUCCESS) tr.last_h = (double)h;
+    CVodeGetLastOrder(s->cvode, &tr.last_order);
+    if (CVodeGetNumErrTestFails(s->cvode, &nef) == CV_SUCCESS) tr.err_test_fails = nef;
+    if (CVodeGetNumNonlinSolvConvFails(s->cvode, &ncf) == CV_SUCCESS) tr.conv_fails = ncf;
+    return tr;
 }
 
 void solver_clear_stats(Solver *s)

@@ -64,6 +64,17 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
  * watched root function crosses zero (*root set to its index).  Returns 0,
  * or -1 with msg (the solver's own reason); on failure y is not to be used. */
 int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *root, char *msg, size_t msg_len);
+/* What CVODE itself reports of its integration since the last restart, read
+ * back through its own getters: the last internal step and its order, and
+ * the error-test and nonlinear convergence failures (how the tests show
+ * that every limit reached CVODE). */
+typedef struct {
+    double last_h;
+    int last_order;
+    long err_test_fails, conv_fails;
+} SolverTrace;
+SolverTrace solver_trace(const Solver *s);
+
 /* Counters since creation or the last solver_clear_stats; restarts counts
  * every (re)initialisation. */
 SolverStats solver_stats(const Solver *s);

@@ -1,0 +1,157 @@
+/* The CVODE driver: every solver setting reaches CVODE, read back through
+ * CVODE's own getters (solver_trace), and each limit ends an advance that
+ * would otherwise go on: the largest step and the highest order bound what
+ * CVODE takes; max_err_test_fails and max_conv_fails are the numbers of
+ * failures CVODE allows itself before it gives up (SUNDIALS' defaults are 7
+ * and 10; 0, which CVODE takes as "no limit" for the convergence failures,
+ * is outside the instance's range); max_steps bounds the internal steps of
+ * one advance. */
+#include <math.h>
+#include <string.h>
+
+#include "check.h"
+#include "solver.h"
+
+typedef struct {
+    int poisoned;   /* every evaluation fails (a recoverable error) */
+    int noisy;      /* the rate jumps at t = 0.5 */
+    long calls;
+} Problem;
+
+static int rhs(double t, const double *y, double *ydot, void *user)
+{
+    Problem *p = user;
+    ++p->calls;
+    if (p->poisoned) return 1;
+    if (p->noisy) { /* a jump of the rate at t = 0.5: the step across it fails the error test */
+        ydot[0] = t < 0.5 ? 1e3 : -1e3;
+        ydot[1] = -y[1];
+        return 0;
+    }
+    ydot[0] = -y[0];
+    ydot[1] = cos(t) - 0.1 * y[1];
+    return 0;
+}
+
+static void jacobian(double t, const double *y, double *J, void *user)
+{
+    (void)t, (void)y;
+    const Problem *p = user;
+    J[0] = p->noisy ? 0.0 : -1.0, J[1] = 0.0, J[2] = 0.0, J[3] = p->noisy ? -1.0 : -0.1;
+}
+
+static Solver *make(Problem *p)
+{
+    SolverProblem prob = {2, 0, 0, rhs, jacobian, NULL, NULL, p};
+    char msg[256];
+    Solver *s = solver_create(&prob, msg, sizeof msg);
+    CHECK(s != NULL);
+    return s;
+}
+
+static int start(Solver *s, const SolverLimits *lim)
+{
+    const double y0[2] = {1.0, 0.0}, scale[2] = {1.0, 1.0};
+    char msg[256];
+    return solver_restart(s, 0.0, y0, scale, 1e-8, lim, 0, msg, sizeof msg);
+}
+
+static const SolverLimits DEFAULTS = {0.0, 100000, 5, 7, 10};
+
+int main(void)
+{
+    char msg[512];
+    double y[2], t;
+    int root;
+
+    /* the largest step: every internal step within h_max, and many of them */
+    {
+        Problem p = {0};
+        Solver *s = make(&p);
+        SolverLimits lim = DEFAULTS;
+        lim.h_max = 1e-3;
+        CHECK(start(s, &lim) == 0);
+        double largest = 0.0;
+        for (int k = 1; k <= 50; ++k) {
+            y[0] = 1.0, y[1] = 0.0;
+            CHECK(solver_advance(s, 1e-3 * k, y, &t, &root, msg, sizeof msg) == 0);
+            largest = fmax(largest, solver_trace(s).last_h);
+        }
+        CHECK(largest <= 1e-3 * (1.0 + 1e-12) && largest > 0.5e-3);
+        CHECK(solver_stats(s).steps >= 50);
+        solver_free(s);
+    }
+    /* the highest order: a smooth problem climbs to 5 unless held at 2 */
+    for (int q = 1; q <= 5; q += 4) {
+        Problem p = {0};
+        Solver *s = make(&p);
+        SolverLimits lim = DEFAULTS;
+        lim.max_order = q == 1 ? 2 : 5;
+        CHECK(start(s, &lim) == 0);
+        int highest = 0;
+        for (int k = 1; k <= 40; ++k) {
+            CHECK(solver_advance(s, 0.25 * k, y, &t, &root, msg, sizeof msg) == 0);
+            highest = solver_trace(s).last_order > highest ? solver_trace(s).last_order : highest;
+        }
+        CHECK(highest == lim.max_order);
+        solver_free(s);
+    }
+    /* the error-test failures: the step across a jump of the rate fails the
+     * error test; allowed one failure, CVODE gives up at the first; allowed
+     * ten (more than the jump needs), it goes through */
+    for (int n = 1; n <= 10; n += 9) {
+        Problem p = {0, 1, 0};
+        Solver *s = make(&p);
+        SolverLimits lim = DEFAULTS;
+        lim.max_err_test_fails = n;
+        CHECK(start(s, &lim) == 0);
+        const int failed = solver_advance(s, 1.0, y, &t, &root, msg, sizeof msg) != 0;
+        CHECK(failed == (n == 1));
+        if (n == 1) CHECK(solver_trace(s).err_test_fails == 1 && strstr(msg, "error test failed") != NULL);
+        else CHECK(solver_trace(s).err_test_fails >= 2);
+        solver_free(s);
+    }
+    /* the convergence failures: a rate that cannot be evaluated fails each
+     * attempt, and CVODE gives up after exactly N (with 0, CVODE's "no limit",
+     * it would retry for ever) */
+    for (int n = 1; n <= 10; n += 3) {
+        Problem p = {0};
+        Solver *s = make(&p);
+        SolverLimits lim = DEFAULTS;
+        lim.max_conv_fails = n;
+        CHECK(start(s, &lim) == 0);
+        CHECK(solver_advance(s, 0.01, y, &t, &root, msg, sizeof msg) == 0);
+        const long before = solver_trace(s).conv_fails;
+        p.poisoned = 1;
+        CHECK(solver_advance(s, 1.0, y, &t, &root, msg, sizeof msg) != 0);
+        CHECK(solver_trace(s).conv_fails - before == n);
+        solver_free(s);
+    }
+    /* the internal steps of one advance */
+    {
+        Problem p = {0};
+        Solver *s = make(&p);
+        SolverLimits lim = DEFAULTS;
+        lim.h_max = 1e-3, lim.max_steps = 40;
+        CHECK(start(s, &lim) == 0);
+        CHECK(solver_advance(s, 0.019, y, &t, &root, msg, sizeof msg) == 0); /* about 30 steps */
+        CHECK(solver_advance(s, 0.1, y, &t, &root, msg, sizeof msg) != 0);  /* 81 at h_max */
+        CHECK(strstr(msg, "solver.max_steps = 40") != NULL);
+        solver_free(s);
+    }
+    /* a step that cannot move the time ends the advance at once */
+    {
+        Problem p = {0};
+        Solver *s = make(&p);
+        SolverLimits lim = DEFAULTS;
+        lim.h_max = 1e-300; /* the instance refuses it; the driver must still end */
+        const double y0[2] = {1.0, 0.0}, scale[2] = {1.0, 1.0};
+        CHECK(solver_restart(s, 1e6, y0, scale, 1e-8, &lim, 0, msg, sizeof msg) == 0);
+        const long calls = p.calls;
+        CHECK(solver_advance(s, 1e6 + 1.0, y, &t, &root, msg, sizeof msg) != 0);
+        CHECK(strstr(msg, "no progress") != NULL);
+        CHECK(p.calls - calls < 100);
+        solver_free(s);
+    }
+    return check_report("cvode_driver");
+}
