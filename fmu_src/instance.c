@@ -455,8 +455,11 @@ static int compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, So
  * parameters) or INST_WARNING (inputs outside the domain, or outputs that
  * would not be finite: the outputs keep their last values rather than turn
  * NaN, and the message says why). */
+static void me_settle_inputs(DynState *s);
+
 static InstStatus update_outputs(Instance *c, const char *fn)
 {
+    me_settle_inputs(&c->s);
     if (!c->s.outputs_dirty) return INST_OK;
     if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
     if (compute_outputs(c, &c->s, &c->s.outputs, &c->s.counters, c->msg, sizeof c->msg) != 0) {
@@ -529,6 +532,7 @@ static double clock_resolution(double t) { return ldexp(1.0, ilogb(fmax(fabs(t),
 /* The value of a local (a continuous state or its derivative) now. */
 static int local_value(Instance *c, const VarInfo *v, double *value)
 {
+    me_settle_inputs(&c->s);
     double y[MODEL_NSTATES];
     ModelReference ref;
     double t;
@@ -690,19 +694,31 @@ static void store(Instance *c, const VarInfo *v, double value)
     }
 }
 
-/* Model Exchange, inputs set in continuous time.  Inputs that continue
- * their trajectory up to rounding keep it (and its anchor, as in
- * Co-Simulation).  Inputs that jump are a discontinuity the environment's
- * solver must restart at; a master that sets its inputs as it evaluates,
- * forward in time, needs nothing, but one that applies them only at its
- * communication points (fmpy, fmusim) has by then evaluated the model past
- * this instant with the old inputs: only then the FMU asks for a step event
- * (fmi2CompletedIntegratorStep's enterEventMode), at which such masters
- * restart their solver here.  The states are physical and stay as they are. */
+/* Model Exchange, inputs set in continuous time.  A master may set them one
+ * at a time (fmusim), so they are judged together, when the model is next
+ * evaluated or the time moves (me_settle_inputs), against the trajectory
+ * before the first of them was set.  Inputs that continue it up to rounding
+ * keep it (and its anchor, as in Co-Simulation).  Inputs that jump are a
+ * discontinuity the environment's solver must restart at: a master that
+ * sets its inputs as it evaluates, forward in time, needs nothing, but one
+ * that applies them only at its communication points (fmpy, fmusim) has by
+ * then evaluated the model past this instant with the old inputs: only then
+ * the FMU asks for a step event (fmi2CompletedIntegratorStep's
+ * enterEventMode), at which such masters restart their solver here.  The
+ * states are physical and stay as they are. */
 static void me_inputs_set(DynState *s, const ModelTrajectory *before)
 {
-    if (model_inputs_continue(before, s->time, &s->inputs, clock_resolution(s->time))) {
-        s->traj = *before;
+    if (s->inputs_pending) return;
+    s->inputs_pending = 1;
+    s->pending_from = *before;
+}
+
+static void me_settle_inputs(DynState *s)
+{
+    if (!s->inputs_pending) return;
+    s->inputs_pending = 0;
+    if (model_inputs_continue(&s->pending_from, s->time, &s->inputs, clock_resolution(s->time))) {
+        s->traj = s->pending_from;
         return;
     }
     if (s->t_evaluated > s->time + clock_resolution(s->time)) s->input_jump = 1;
@@ -965,6 +981,7 @@ size_t inst_number_of_event_indicators(void) { return MODEL_NEVENT_INDICATORS; }
 
 InstStatus inst_set_time(Instance *c, double t)
 {
+    me_settle_inputs(&c->s);
     c->s.time = t;
     c->s.outputs_dirty = 1;
     return INST_OK;
@@ -1011,6 +1028,7 @@ static int me_point(Instance *c, double y[MODEL_NSTATES], ModelReference *ref, M
 
 InstStatus inst_get_derivatives(Instance *c, const char *fn, double dx[], size_t n)
 {
+    me_settle_inputs(&c->s);
     if (!check_count(c, fn, n, MODEL_NSTATES, "derivatives")) return INST_ERROR;
     if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
     double y[MODEL_NSTATES];
@@ -1043,6 +1061,7 @@ InstStatus inst_get_nominals(Instance *c, const char *fn, double nominal[], size
 
 InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], size_t n)
 {
+    me_settle_inputs(&c->s);
     if (!check_count(c, fn, n, MODEL_NEVENT_INDICATORS, "event indicators")) return INST_ERROR;
 #if MODEL_NEVENT_INDICATORS > 0
     if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
@@ -1074,9 +1093,10 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
 
 InstStatus inst_enter_event_mode(Instance *c)
 {
-    /* the environment's solver restarts after the event */
+    me_settle_inputs(&c->s);
+    /* the environment's solver restarts after the event; an input jump that
+     * asked for it is reported by the update (states_changed) */
     c->s.t_evaluated = -INFINITY;
-    c->s.input_jump = 0;
     c->s.mode = MODE_EVENT;
     c->s.outputs_dirty = 1;
     return INST_OK;
@@ -1097,7 +1117,11 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
      * crossing, or the inputs jumped): impacts, contacts */
     if (model_event(&c->model, &c->s.traj, c->s.time, c->s.rtol, y, &ref))
         LOG_EVENT(c, "t = %s s: an event of the model", TXT_NUM(c->s.time));
+    /* only a change of the values is reported (FMI 2.0.4, 3.2.2: true when
+     * nothing changed may loop for ever); after an input jump the values are
+     * the same and masters restart at the event itself (fmpy does) */
     *states_changed = memcmp(y, c->s.y, sizeof y) != 0;
+    c->s.input_jump = 0;
     memcpy(c->s.y, y, sizeof y);
     c->s.ref = ref;
     c->s.outputs_dirty = 1;
@@ -1109,6 +1133,7 @@ InstStatus inst_enter_continuous(Instance *c)
 {
     c->s.t_evaluated = -INFINITY;
     c->s.input_jump = 0;
+    c->s.inputs_pending = 0;
     c->s.mode = MODE_CONTINUOUS;
     c->s.outputs_dirty = 1;
     return INST_OK;
@@ -1116,6 +1141,7 @@ InstStatus inst_enter_continuous(Instance *c)
 
 InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, int *terminate)
 {
+    me_settle_inputs(&c->s);
     /* the states are physical and need no event; an input jump after the
      * solver has evaluated past it does (me_inputs_set), as do the model's
      * own events, through its event indicators */
@@ -1156,6 +1182,7 @@ InstStatus inst_directional_derivative(Instance *c, const char *fn, const unsign
                                        const unsigned knowns[], size_t n_knowns, const double seed[],
                                        double sensitivity[])
 {
+    me_settle_inputs(&c->s);
     if (ensure_model(c, fn) != INST_OK) return INST_ERROR;
     const int me = c->s.kind == KIND_MODEL_EXCHANGE;
     /* the point: where the outputs are evaluated, the state as the model
@@ -1222,6 +1249,7 @@ InstStatus inst_directional_derivative(Instance *c, const char *fn, const unsign
 
 InstStatus inst_get_state(Instance *c, const char *fn, void **state)
 {
+    me_settle_inputs(&c->s);
     if (!state) {
         LOG_ERR(c, "%s: FMUstate is NULL", fn);
         return INST_ERROR;
@@ -1263,7 +1291,7 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
     if ((s->kind == KIND_CO_SIMULATION && (s->mode & me_modes)) || (s->kind == KIND_MODEL_EXCHANGE && (s->mode & cs_modes)))
         return snprintf(msg, len, "mode '%s' does not belong to its interface", inst_mode_name((InstMode)s->mode)), -1;
     const int flags[] = {s->stop_time_defined, s->outputs_dirty, s->stale_warned, s->restart_pending, s->terminated,
-                         s->input_jump};
+                         s->input_jump, s->inputs_pending};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; ++i)
         if (!is_flag(flags[i])) return snprintf(msg, len, "flag %zu = %d is neither false nor true", i, flags[i]), -1;
     if (s->warn_flags > 0xffu) return snprintf(msg, len, "its warning flags %u are out of range", s->warn_flags), -1;

@@ -36,6 +36,8 @@ typedef struct {
      * then jumped although its solver had already evaluated past them */
     double t_evaluated;
     int input_jump;
+    int inputs_pending;           /* inputs set since the model was last evaluated */
+    ModelTrajectory pending_from; /* the trajectory before the first of them */
     int terminated;
     unsigned warn_flags; /* the model's warnings, for one per crossing */
     double last_successful_time;
