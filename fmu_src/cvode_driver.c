@@ -308,6 +308,8 @@ int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *r
     return 0;
 }
 
+void solver_set_step_budget(Solver *s, long max_steps) { s->max_steps = max_steps; }
+
 SolverTrace solver_trace(const Solver *s)
 {
     SolverTrace tr = {0.0, 0, 0, 0};

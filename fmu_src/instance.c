@@ -899,9 +899,13 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
     ModelReference ref = s->ref;
     double t_reached = clock_end;
     int root = -1, events = 0, restart_next = 0;
+    /* solver.max_steps bounds the internal steps of the whole doStep, the
+     * advances between the model's events together */
+    const long steps_at_start = solver_stats(c->solver).steps;
     for (;;) {
         t_reached = clock_end;
         root = -1;
+        solver_set_step_budget(c->solver, lim.max_steps - (solver_stats(c->solver).steps - steps_at_start));
         if (solver_advance(c->solver, clock_end, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
             /* the FMU stays exactly at the start of the failed step */
             s->restart_pending = 1;
@@ -930,6 +934,14 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         if (t_reached >= clock_end) {
             restart_next = changed; /* at the step's end: the next step starts from the new state */
             break;
+        }
+        if (lim.max_steps - (solver_stats(c->solver).steps - steps_at_start) < 1) {
+            s->restart_pending = 1;
+            s->mode = MODE_STEP_FAILED;
+            LOG_DISCARD(c, "%s from t = %s s with h = %s s failed: it needed more than solver.max_steps = %d internal "
+                           "steps across %d events of the model; the FMU stays at t = %s s",
+                        fn, TXT_NUM(s->time), TXT_NUM(h), lim.max_steps, events, TXT_NUM(s->time));
+            return INST_DISCARD;
         }
         if (restart_solver(c, fn, t_reached, y, &ref, &lim) != INST_OK) return INST_ERROR;
     }

@@ -58,6 +58,9 @@ void solver_set_user(Solver *s, void *user);
  * use_roots the root functions are watched until the next restart. */
 int solver_restart(Solver *s, double t, const double *y, const double *scale, double rtol,
                    const SolverLimits *lim, int use_roots, char *msg, size_t msg_len);
+/* The internal steps the next advances may take, each (the caller's budget
+ * of one communication step; solver_restart sets it to lim->max_steps). */
+void solver_set_step_budget(Solver *s, long max_steps);
 /* Integrates from where the solver is to exactly t_end (never beyond): y
  * holds the state there on entry (its quadratures are carried on from it)
  * and receives the state at the end.  Stops earlier, at *t_reached, when a

@@ -168,6 +168,10 @@ int main(int argc, char **argv)
     /* bad values: statuses, and never a NaN output */
     const double bad_inputs[][4] = {{NAN, 0.02, 0, 0}, {0, INFINITY, 0, 0}, {0, -1.0, 0, 0}, {0, 0.5, 0, 0},
                                     {0, 0.02, NAN, 0}, {0, 0.02, 0, -INFINITY}, {1e9, 0.02, 0, 0}};
+    /* after fmi2Discard the instance is in stepFailed, where only restoring a
+     * state leads back (FMI 2.0.4, 4.2.4) */
+    fmi2FMUstate before = NULL;
+    EXPECT(f.GetFMUstate(c, &before) == fmi2OK);
     for (size_t k = 0; k < sizeof bad_inputs / sizeof bad_inputs[0]; ++k) {
         f.SetReal(c, IN, 4, bad_inputs[k]);
         const fmi2Status st = f.DoStep(c, 0.0, 0.01, fmi2True);
@@ -175,7 +179,9 @@ int main(int argc, char **argv)
         EXPECT(f.GetReal(c, OUT, 6, out) <= fmi2Warning);
         for (int i = 0; i < 6; ++i) EXPECT(isfinite(out[i]));
         if (st == fmi2Warning) break; /* 1 GV: a breakdown warning, the step is done */
+        EXPECT(f.SetFMUstate(c, before) == fmi2OK);
     }
+    EXPECT(f.FreeFMUstate(c, &before) == fmi2OK);
     EXPECT(f.DoStep(c, 0.0, -1.0, fmi2True) == fmi2Error);
     EXPECT(f.DoStep(c, 0.0, NAN, fmi2True) == fmi2Error);
     const fmi2ValueReference unknown = 424242;
