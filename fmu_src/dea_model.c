@@ -101,6 +101,23 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         m->x_min = fmax(m->x_min, lo);
         m->x_max = fmin(m->x_max, hi);
     }
+    /* eq. (4): the resistances enter the rates and their partials as R, 1/R
+     * and 1/(R C): each within 2^1000 wherever the film can be, so that the
+     * circuit's rate (-1/(R_E C) - 1/(R_L C)) and the losses R_E i^2 stay
+     * finite with their derivatives */
+    const double C_min = film_capacitance(&m->geom, m->x_min);
+    const double R_min = 1.0 / (DEA_MAGNITUDE_LIMIT * C_min);
+    const char *const R_NAME[2] = {"elec.R_E", "elec.R_L"};
+    const double R[2] = {p->elec.R_E, p->elec.R_L};
+    for (int k = 0; k < 2; ++k)
+        if (!(R[k] >= R_min && R[k] <= DEA_MAGNITUDE_LIMIT)) {
+            snprintf(msg, msg_len,
+                     "%s = %s Ohm is out of range: allowed range is [%s, 2^1000 = %s] Ohm (the circuit's rate "
+                     "1/(R C_DE) of eq. 4 stays within 2^1000 1/s down to the smallest capacitance, %s F at x = %s m)",
+                     R_NAME[k], TXT_NUM(R[k]), TXT_BOUND(R_min), TXT_BOUND(DEA_MAGNITUDE_LIMIT), TXT_NUM(C_min),
+                     TXT_NUM(m->x_min));
+            return -1;
+        }
     return 0;
 }
 

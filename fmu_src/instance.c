@@ -1252,6 +1252,13 @@ InstStatus inst_directional_derivative(Instance *c, const char *fn, const unsign
             }
             sum += d * seed[j];
         }
+        if (!isfinite(sum)) {
+            /* never a non-finite value behind OK: the partial overflows here */
+            LOG_ERR(c, "%s: d %s = %g is not finite at t = %s s: the model's partials overflow there, outside its "
+                       "domain",
+                    fn, u->name, sum, TXT_NUM(c->s.time));
+            return INST_ERROR;
+        }
         sensitivity[i] = sum;
     }
     return INST_OK;
