@@ -88,18 +88,19 @@ test)
     (cd build && ctest --output-on-failure)
     say "== C unit tests under AddressSanitizer + UBSan (ctest)"
     (cd build-asan && ctest --output-on-failure)
-    say "== FMU and harness tests (pytest)"
-    "$PY" -m pytest -q tests/python
+    say "== FMU and harness tests (pytest, $(nproc) workers)"
+    "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider tests/python
     say "== FMI tests against the FMU built with AddressSanitizer + UBSan (pytest)"
     # the sanitizer runtime must come first in a Python process; CPython's own
     # allocations are not ours to leak-check (the C stress test does that)
     LD_PRELOAD="$(cc -print-file-name=libasan.so)" \
         ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" DEASIM_LOAD_FMU="$ROOT/build-asan/ConstantForceDEA_Load.fmu" \
-        "$PY" -m pytest -q -p no:cacheprovider -k "not self_contained and not validates_has_every" \
+        "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider -k "not self_contained and not validates_has_every" \
         tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
         tests/python/test_call_sequences.py tests/python/test_instances.py tests/python/test_never_nan.py \
-        tests/python/test_every_interface.py tests/python/test_interfaces.py tests/python/test_load_fmu.py
+        tests/python/test_every_interface.py tests/python/test_interfaces.py tests/python/test_load_fmu.py \
+        tests/python/test_call_table.py tests/python/test_bounded_work.py
     ;;
 bench)
     "$PY" -m deasim bench --fit
