@@ -21,13 +21,25 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -Werror)
+if(WIN32)
+  # mingw-w64's C99 printf (%zu, %a as on every other target)
+  add_compile_definitions(__USE_MINGW_ANSI_STDIO=1)
+endif()
 if(DEA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# SUNDIALS (Debian's libsundials-dev), 6 or 7, linked statically into the FMUs.
-find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+# SUNDIALS, 6 or 7, linked statically into the FMUs: the CVODE subset that
+# ./build.sh compiles from SUNDIALS' own source (Debian's source package),
+# one install per target, passed as SUNDIALS_ROOT; without it, Debian's
+# libsundials-dev (the documented fallback for the native target).
+set(SUNDIALS_ROOT "" CACHE PATH "Install prefix of a SUNDIALS built for this target (empty: the system's)")
+if(SUNDIALS_ROOT)
+  set(sundials_hints HINTS "${SUNDIALS_ROOT}/include" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+  set(sundials_lib_hints HINTS "${SUNDIALS_ROOT}/lib" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+endif()
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h ${sundials_hints} REQUIRED)
 file(STRINGS "${SUNDIALS_INCLUDE_DIR}/sundials/sundials_config.h" sundials_major
      REGEX "^#define SUNDIALS_VERSION_MAJOR [0-9]+")
 string(REGEX REPLACE ".* ([0-9]+)$" "\\1" SUNDIALS_MAJOR "${sundials_major}")
@@ -40,9 +52,19 @@ if(SUNDIALS_MAJOR GREATER_EQUAL 7)
   list(APPEND sundials_libs core)
 endif()
 foreach(lib ${sundials_libs})
-  find_library(SUNDIALS_${lib} NAMES libsundials_${lib}.a REQUIRED)
+  find_library(SUNDIALS_${lib} NAMES libsundials_${lib}.a ${sundials_lib_hints} REQUIRED)
   list(APPEND SUNDIALS_STATIC ${SUNDIALS_${lib}})
 endforeach()
+
+# A cross build (DEA_CROSS) makes only the FMU binaries of its target, from
+# the interface tokens the native build generated (DEA_GENERATED_DIR); the
+# native build packs them (DEA_EXTRA_BINARIES) beside its own.
+option(DEA_CROSS "Build only the FMU binaries, for another platform" OFF)
+set(DEA_GENERATED_DIR "" CACHE PATH "The native build's generated/ folder (cross builds)")
+# "DIR;PLATFORM2;PLATFORM3;EXT" per extra target: DIR/fmi2/NAME.EXT goes to
+# binaries/PLATFORM2 of the FMI 2 file ("-" for none), DIR/fmi3/NAME.EXT to
+# binaries/PLATFORM3 of the FMI 3 file
+set(DEA_EXTRA_BINARIES "" CACHE STRING "Cross-built binaries to pack: DIR;PLATFORM2;PLATFORM3;EXT;...")
 
 # The physics: one unit per subsystem of the seed and their assembly, pure
 # functions over plain structs, shared by every FMU.
@@ -56,10 +78,45 @@ add_library(dea_solver STATIC fmu_src/cvode_driver.c)
 target_include_directories(dea_solver PUBLIC fmu_src ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(dea_solver PUBLIC dea_physics ${SUNDIALS_STATIC} m)
 
+# What the cross builds need from the native one: the interface tokens.
+if(NOT DEA_CROSS)
+  add_custom_target(generated)
+endif()
+
+# The binaries of one FMU (FMI 2 and FMI 3) for the target: the core, its
+# shim, the interface token; exports restricted to the standard's functions
+# (a version script for ELF; on Windows the headers' dllexport, and libgcc
+# linked in so that the DLL needs nothing beyond the system's).
+function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
+  add_library(${NAME}_core STATIC fmu_src/instance.c ${BINDING_SOURCE} ${gen_dir}/token.c)
+  target_compile_definitions(${NAME}_core PUBLIC MODEL_BINDING="${BINDING_HEADER}")
+  target_link_libraries(${NAME}_core PUBLIC dea_solver)
+  foreach(v 2 3)
+    set(lib ${NAME}_fmi${v})
+    add_library(${lib} SHARED fmu_src/fmi${v}_functions.c)
+    set_target_properties(${lib} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v}
+                          RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v})
+    target_include_directories(${lib} PRIVATE ${FMI_HEADERS_DIR})
+    target_link_libraries(${lib} PRIVATE ${NAME}_core)
+    if(WIN32)
+      target_link_options(${lib} PRIVATE -static-libgcc -Wl,--no-undefined)
+    else()
+      target_link_options(${lib} PRIVATE
+        -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map -Wl,--no-undefined)
+      set_property(TARGET ${lib} APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map)
+    endif()
+  endforeach()
+endfunction()
+
 # One FMU from a binding: the core, its FMI 2 and FMI 3 shims, the generated
 # token and both model descriptions, zipped as build/NAME.fmu (FMI 2.0) and
 # build/NAME-fmi3.fmu (FMI 3.0).
 function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
+  if(DEA_CROSS)
+    add_fmu_binaries(${NAME} ${BINDING_HEADER} ${BINDING_SOURCE} ${DEA_GENERATED_DIR}/${NAME})
+    return()
+  endif()
   set(gen_dir ${CMAKE_BINARY_DIR}/generated/${NAME})
   # the generator links the binding for the model's nominals at the defaults
   add_executable(gen_${NAME} fmu_src/gen_model_description.c ${BINDING_SOURCE})
@@ -74,31 +131,49 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
     COMMAND gen_${NAME} fmi3 ${gen_dir}/fmi3/modelDescription.xml
     DEPENDS gen_${NAME}
     COMMENT "Generating the interface of ${NAME}")
+  add_custom_target(${NAME}_generated DEPENDS ${gen_dir}/token.c)
+  add_dependencies(generated ${NAME}_generated)
 
-  add_library(${NAME}_core STATIC fmu_src/instance.c ${BINDING_SOURCE} ${gen_dir}/token.c)
-  target_compile_definitions(${NAME}_core PUBLIC MODEL_BINDING="${BINDING_HEADER}")
-  target_link_libraries(${NAME}_core PUBLIC dea_solver)
-
-  foreach(v 2 3)
-    set(lib ${NAME}_fmi${v})
-    add_library(${lib} SHARED fmu_src/fmi${v}_functions.c)
-    set_target_properties(${lib} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
-                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v})
-    target_include_directories(${lib} PRIVATE ${FMI_HEADERS_DIR})
-    target_link_libraries(${lib} PRIVATE ${NAME}_core)
-    target_link_options(${lib} PRIVATE
-      -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map -Wl,--no-undefined)
-    set_property(TARGET ${lib} APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map)
-  endforeach()
+  add_fmu_binaries(${NAME} ${BINDING_HEADER} ${BINDING_SOURCE} ${gen_dir})
 
   set(fmu2 ${CMAKE_BINARY_DIR}/${NAME}.fmu)
   set(fmu3 ${CMAKE_BINARY_DIR}/${NAME}-fmi3.fmu)
   set(dir2 ${CMAKE_BINARY_DIR}/fmu/${NAME})
   set(dir3 ${CMAKE_BINARY_DIR}/fmu/${NAME}-fmi3)
+  # the other platforms' binaries, built by the cross builds
+  set(extra_commands "")
+  set(extra_depends "")
+  set(extra ${DEA_EXTRA_BINARIES})
+  list(LENGTH extra n_extra)
+  if(n_extra GREATER 0)
+    math(EXPR last "${n_extra} - 1")
+    foreach(i RANGE 0 ${last} 4)
+      math(EXPR i2 "${i} + 1")
+      math(EXPR i3 "${i} + 2")
+      math(EXPR i4 "${i} + 3")
+      list(GET extra ${i} xdir)
+      list(GET extra ${i2} plat2)
+      list(GET extra ${i3} plat3)
+      list(GET extra ${i4} ext)
+      set(x2 "${xdir}/fmi2/${NAME}${ext}")
+      set(x3 "${xdir}/fmi3/${NAME}${ext}")
+      if(NOT plat2 STREQUAL "-")
+        list(APPEND extra_commands COMMAND ${CMAKE_COMMAND} -E make_directory ${dir2}/binaries/${plat2}
+             COMMAND ${CMAKE_COMMAND} -E copy ${x2} ${dir2}/binaries/${plat2}/)
+        list(APPEND extra_depends ${x2})
+      endif()
+      if(NOT plat3 STREQUAL "-")
+        list(APPEND extra_commands COMMAND ${CMAKE_COMMAND} -E make_directory ${dir3}/binaries/${plat3}
+             COMMAND ${CMAKE_COMMAND} -E copy ${x3} ${dir3}/binaries/${plat3}/)
+        list(APPEND extra_depends ${x3})
+      endif()
+    endforeach()
+  endif()
   add_custom_command(
     OUTPUT ${fmu2} ${fmu3}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${dir2} ${dir3}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${dir2}/binaries/linux64 ${dir3}/binaries/x86_64-linux
+    ${extra_commands}
     COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/fmi2/modelDescription.xml ${dir2}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/fmi3/modelDescription.xml ${dir3}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi2> ${dir2}/binaries/linux64/${NAME}.so
@@ -107,6 +182,7 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
     COMMAND ${CMAKE_COMMAND} -E chdir ${dir2} ${CMAKE_COMMAND} -E tar cf ${fmu2} --format=zip modelDescription.xml binaries
     COMMAND ${CMAKE_COMMAND} -E chdir ${dir3} ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries
     DEPENDS ${NAME}_fmi2 ${NAME}_fmi3 ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
+            ${extra_depends}
     COMMENT "Packing ${NAME}.fmu and ${NAME}-fmi3.fmu")
   add_custom_target(${NAME}_fmus ALL DEPENDS ${fmu2} ${fmu3})
 endfunction()
@@ -115,6 +191,19 @@ add_fmu(ConstantForceDEA dea_binding.h fmu_src/dea_binding.c)
 add_fmu(ConstantForceDEA_Load load_binding.h fmu_src/load_binding.c)
 # a spring-damper load for co-simulation with the load FMU, on the same core
 add_fmu(LoadSpringDamper spring_binding.h fmu_src/spring_binding.c)
+
+# The work cycle on one binary (FMI 2 or 3), built for each target, so that
+# each platform's binary runs where it is meant to (natively, wine64,
+# qemu-aarch64) and its outputs can be compared with the native run's.
+add_executable(run_cycle bench/run_cycle.c)
+target_include_directories(run_cycle PRIVATE ${FMI_HEADERS_DIR})
+target_link_libraries(run_cycle PRIVATE ${CMAKE_DL_LIBS})
+if(WIN32)
+  target_link_options(run_cycle PRIVATE -static)
+endif()
+if(DEA_CROSS)
+  return()
+endif()
 
 # C unit tests of each subsystem, run by ctest.
 enable_testing()

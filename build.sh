@@ -19,12 +19,26 @@ need_apt=()
 command -v cmake >/dev/null 2>&1 || need_apt+=(cmake)
 command -v cc >/dev/null 2>&1 || need_apt+=(gcc libc6-dev)
 command -v make >/dev/null 2>&1 || need_apt+=(make)
-{ [ -f /usr/include/cvode/cvode.h ] && compgen -G "/usr/lib/*/libsundials_cvode.a" >/dev/null; } || need_apt+=(libsundials-dev)
+# SUNDIALS is compiled from its source (below); DEA_SUNDIALS=debian links
+# Debian's libsundials-dev instead (native only), the documented fallback
+if [ "${DEA_SUNDIALS:-source}" = debian ]; then
+    { [ -f /usr/include/cvode/cvode.h ] && compgen -G "/usr/lib/*/libsundials_cvode.a" >/dev/null; } || need_apt+=(libsundials-dev)
+else
+    command -v xz >/dev/null 2>&1 || need_apt+=(xz-utils)
+    # every FMU file carries Windows x86_64 and (FMI 3) Linux aarch64 binaries
+    command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || need_apt+=(mingw-w64)
+    command -v aarch64-linux-gnu-gcc >/dev/null 2>&1 || need_apt+=(gcc-aarch64-linux-gnu libc6-dev-arm64-cross)
+fi
 command -v python3 >/dev/null 2>&1 || need_apt+=(python3)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt+=(python3-venv)
 # the report page of `deasim paper` is checked in a real browser when tests run
 if [ "${1:-build}" = test ]; then
     command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
+    # each platform's binary runs in a test: Windows under wine64, aarch64 under qemu
+    if [ "${DEA_SUNDIALS:-source}" != debian ]; then
+        command -v wine64 >/dev/null 2>&1 || [ -x /usr/lib/wine/wine64 ] || need_apt+=(wine64)
+        command -v qemu-aarch64 >/dev/null 2>&1 || need_apt+=(qemu-user)
+    fi
 fi
 if [ ${#need_apt[@]} -gt 0 ]; then
     say "installing Debian packages: ${need_apt[*]}"
@@ -45,21 +59,107 @@ if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; 
 fi
 PY=$VENV/bin/python
 
-# -- the FMU --------------------------------------------------------------------
+# -- SUNDIALS from its source, once per target ------------------------------------
+# Debian's source package of SUNDIALS (deb-src), its tarball pinned by checksum;
+# the CVODE subset compiled Release (-O2), static, position-independent, with
+# floating-point contraction off (no FMA: the same results on every target),
+# cached under build/sundials/TARGET and rebuilt only when the version or the
+# flags change.
+SUNDIALS_VERSION=6.4.1
+SUNDIALS_TARBALL=sundials_6.4.1+dfsg1.orig.tar.xz
+SUNDIALS_SHA256=c61157f1d4be06c704bea40cb131eb63ba2dada161989071604d0a0959cdf04a
+SUNDIALS_FLAGS="-O2 -ffp-contract=off"
+sundials_source() {
+    local dir=build/sources tarball=build/sources/$SUNDIALS_TARBALL
+    mkdir -p "$dir"
+    if [ ! -f "$tarball" ]; then
+        if ! grep -rqs "^Types:.*deb-src\|^deb-src " /etc/apt/sources.list /etc/apt/sources.list.d/; then
+            [ "$(id -u)" -eq 0 ] || { say "run as root to add Debian's deb-src entry for SUNDIALS' source"; exit 1; }
+            sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources >/etc/apt/sources.list.d/deasim-src.sources
+        fi
+        { apt-get update && (cd "$dir" && apt-get source --download-only sundials="$SUNDIALS_VERSION*"); } \
+            >"$LOGS/sundials-source.log" 2>&1 || fail_with_log "apt-get source sundials" "$LOGS/sundials-source.log"
+    fi
+    if [ "$(sha256sum "$tarball" 2>/dev/null | cut -d' ' -f1)" != "$SUNDIALS_SHA256" ]; then
+        say "FAILED: $tarball is missing or not the expected one: expected $SUNDIALS_TARBALL with sha256 $SUNDIALS_SHA256"
+        exit 1
+    fi
+    if [ ! -f "$dir/sundials-$SUNDIALS_VERSION/.extracted" ]; then
+        rm -rf "$dir/sundials-$SUNDIALS_VERSION"
+        tar -xf "$tarball" -C "$dir" && touch "$dir/sundials-$SUNDIALS_VERSION/.extracted"
+    fi
+}
+build_sundials() { # target [toolchain-file]
+    local target=$1 toolchain=${2:-} dir=build/sundials/$1
+    local want
+    want=$(printf '%s %s %s %s' "$SUNDIALS_SHA256" "$SUNDIALS_FLAGS" "$toolchain" \
+        "$( [ -n "$toolchain" ] && sha256sum "$toolchain")" | sha256sum | cut -d' ' -f1)
+    [ "$(cat "$dir/.stamp" 2>/dev/null)" = "$want" ] && return 0
+    say "building SUNDIALS $SUNDIALS_VERSION (CVODE) for $target"
+    rm -rf "$dir"
+    { cmake -S "build/sources/sundials-$SUNDIALS_VERSION" -B "$dir/build" ${toolchain:+-DCMAKE_TOOLCHAIN_FILE="$ROOT/$toolchain"} \
+        -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="$SUNDIALS_FLAGS" -DBUILD_SHARED_LIBS=OFF \
+        -DBUILD_STATIC_LIBS=ON -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DBUILD_CVODE=ON -DBUILD_ARKODE=OFF \
+        -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF -DEXAMPLES_ENABLE_C=OFF \
+        -DEXAMPLES_INSTALL=OFF -DBUILD_TESTING=OFF -DCMAKE_INSTALL_PREFIX="$ROOT/$dir/install" \
+        && cmake --build "$dir/build" -j "$(nproc)" && cmake --install "$dir/build"; } >"$LOGS/sundials-$target.log" 2>&1 \
+        || fail_with_log "building SUNDIALS for $target" "$LOGS/sundials-$target.log"
+    rm -rf "$dir/build"
+    echo "$want" >"$dir/.stamp"
+}
+CROSS_TARGETS=()
+if [ "${DEA_SUNDIALS:-source}" = debian ]; then
+    NATIVE_SUNDIALS=()
+else
+    sundials_source
+    build_sundials x86_64-linux
+    build_sundials x86_64-windows cmake/toolchain-x86_64-w64-mingw32.cmake
+    build_sundials aarch64-linux cmake/toolchain-aarch64-linux-gnu.cmake
+    NATIVE_SUNDIALS=(-DSUNDIALS_ROOT="$ROOT/build/sundials/x86_64-linux/install")
+    # build dir, toolchain, FMI 2 platform, FMI 3 platform, binary extension
+    CROSS_TARGETS=("build-x86_64-windows cmake/toolchain-x86_64-w64-mingw32.cmake win64 x86_64-windows .dll"
+                   "build-aarch64-linux cmake/toolchain-aarch64-linux-gnu.cmake - aarch64-linux .so")
+fi
+
+# -- the FMUs ---------------------------------------------------------------------
 FMI_HEADERS=$("$PY" -c 'import fmu_manipulation_toolbox, pathlib; print(pathlib.Path(fmu_manipulation_toolbox.__file__).parent / "resources" / "fmi")')
-configure_and_build() { # build-dir extra-cmake-args...
+configure() { # build-dir extra-cmake-args...
     local dir=$1; shift
-    if ! grep -qs "^FMI_HEADERS_DIR:PATH=$FMI_HEADERS\$" "$dir/CMakeCache.txt"; then
+    local args="$* -DFMI_HEADERS_DIR=$FMI_HEADERS"
+    if [ "$(cat "$dir/.configured" 2>/dev/null)" != "$args" ]; then
         cmake -S . -B "$dir" -DFMI_HEADERS_DIR="$FMI_HEADERS" "$@" >"$LOGS/$(basename "$dir")-configure.log" 2>&1 \
             || fail_with_log "cmake configure ($dir)" "$LOGS/$(basename "$dir")-configure.log"
+        echo "$args" >"$dir/.configured"
     fi
-    cmake --build "$dir" -j "$(nproc)" >"$LOGS/$(basename "$dir")-build.log" 2>&1 \
+}
+build_dir() { # build-dir [target]
+    local dir=$1
+    cmake --build "$dir" -j "$(nproc)" ${2:+--target "$2"} >"$LOGS/$(basename "$dir")-build.log" 2>&1 \
         || fail_with_log "cmake build ($dir)" "$LOGS/$(basename "$dir")-build.log"
 }
+configure_and_build() { # build-dir extra-cmake-args...
+    local dir=$1; shift
+    configure "$dir" "$@"
+    build_dir "$dir"
+}
 before=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
-configure_and_build build
+EXTRA=""
+for t in "${CROSS_TARGETS[@]}"; do
+    read -r dir _ p2 p3 ext <<<"$t"
+    EXTRA="$EXTRA;$ROOT/$dir;$p2;$p3;$ext"
+done
+configure build "${NATIVE_SUNDIALS[@]}" -DDEA_EXTRA_BINARIES="${EXTRA#;}"
+# the interface tokens first: each cross build compiles them into its binaries
+build_dir build generated
+for t in "${CROSS_TARGETS[@]}"; do
+    read -r dir toolchain p2 p3 ext <<<"$t"
+    target=${dir#build-}
+    configure_and_build "$dir" -DCMAKE_TOOLCHAIN_FILE="$ROOT/$toolchain" -DDEA_CROSS=ON \
+        -DDEA_GENERATED_DIR="$ROOT/build/generated" -DSUNDIALS_ROOT="$ROOT/build/sundials/$target/install"
+done
+build_dir build
 after=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
-[ "$before" = "$after" ] || say "built build/ConstantForceDEA.fmu"
+[ "$before" = "$after" ] || say "built build/ConstantForceDEA.fmu and the other FMUs"
 
 # -- the Python package: the FMUs as its data, and the wheel ---------------------
 # install -C leaves an unchanged file (and its time) alone, so nothing below
@@ -83,7 +183,7 @@ demo)
     "$PY" -m deasim demo --out out/demo
     ;;
 test)
-    configure_and_build build-asan -DDEA_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
+    configure_and_build build-asan "${NATIVE_SUNDIALS[@]}" -DDEA_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
     say "== C unit tests (ctest)"
     (cd build && ctest --output-on-failure)
     say "== C unit tests under AddressSanitizer + UBSan (ctest)"

@@ -52,11 +52,7 @@ struct Instance {
 
 /* ---- logging -------------------------------------------------------------- */
 
-static void log_message(Instance *c, InstStatus status, int category, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
+static void log_message(Instance *c, InstStatus status, int category, const char *fmt, ...) INST_PRINTF(4, 5);
 
 static void log_message(Instance *c, InstStatus status, int category, const char *fmt, ...)
 {

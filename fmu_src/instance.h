@@ -9,6 +9,7 @@
 #define INSTANCE_H
 
 #include <stddef.h>
+#include <stdio.h> /* __MINGW_PRINTF_FORMAT, where there is one */
 
 typedef enum { INST_OK, INST_WARNING, INST_DISCARD, INST_ERROR } InstStatus;
 typedef enum { KIND_CO_SIMULATION, KIND_MODEL_EXCHANGE } InstKind;
@@ -46,6 +47,16 @@ typedef void (*InstLogger)(void *env, const char *instance_name, InstStatus stat
 
 typedef struct Instance Instance;
 
+/* printf-style checking of the messages: GNU's formats (%zu), also with
+ * mingw-w64, whose C99 printf the build selects (__USE_MINGW_ANSI_STDIO) */
+#if defined(__MINGW_PRINTF_FORMAT)
+#define INST_PRINTF(f, a) __attribute__((format(__MINGW_PRINTF_FORMAT, f, a)))
+#elif defined(__GNUC__)
+#define INST_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define INST_PRINTF(f, a)
+#endif
+
 /* What a step did. */
 typedef struct {
     int early_return;            /* stopped before t + h at a root (FMI 3, earlyReturnAllowed) */
@@ -79,11 +90,7 @@ Instance *inst_new(InstKind kind, const char *name, const char *token, InstLogge
                    size_t env_size, int logging_on, int early_return_allowed, const char *function);
 void inst_free(Instance *c);
 /* Logging of a function the shim refuses (mode, arguments), or NULL-safe. */
-void inst_log_error(Instance *c, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
+void inst_log_error(Instance *c, const char *fmt, ...) INST_PRINTF(2, 3);
 InstMode inst_mode(const Instance *c);
 /* The FMI 2 names of the modes, as the core's messages use them. */
 const char *inst_mode_name(InstMode m);

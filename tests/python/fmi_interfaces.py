@@ -9,8 +9,10 @@ reports fmi2Discard when the FMU refuses an evaluation."""
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import re
+import shutil
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -59,6 +61,32 @@ def empty_reason(message: str) -> bool:
     return bool(_EMPTY_REASON.search(message))
 
 
+# Each FMU file is unzipped once per process (a pytest-xdist worker or the
+# session) and the folder removed when the process ends; the binary loaded
+# from it serves every Driver (its instances share nothing: no global state).
+_EXTRACTED: dict[tuple[str, float], str] = {}
+
+
+def extracted(path: Path) -> str:
+    key = (str(Path(path).resolve()), Path(path).stat().st_mtime)
+    if key not in _EXTRACTED:
+        folder = extract(str(path))
+        atexit.register(shutil.rmtree, folder, True)
+        _EXTRACTED[key] = folder
+    return _EXTRACTED[key]
+
+
+_DESCRIPTIONS: dict[tuple[str, float], Any] = {}
+
+
+def model_description(path: Path) -> Any:
+    """fmpy's reading of an FMU's model description, once per file and process."""
+    key = (str(Path(path).resolve()), Path(path).stat().st_mtime)
+    if key not in _DESCRIPTIONS:
+        _DESCRIPTIONS[key] = read_model_description(str(path))
+    return _DESCRIPTIONS[key]
+
+
 def fmu_for(interface: str, fmi2_path: Path) -> Path:
     """The FMU file of an interface: NAME.fmu for FMI 2, NAME-fmi3.fmu beside it for FMI 3."""
     return fmi2_path if interface.startswith("fmi2") else fmi2_path.with_name(fmi2_path.stem + "-fmi3.fmu")
@@ -72,12 +100,12 @@ class Driver:
         self.v3 = interface.startswith("fmi3")
         self.me = interface.endswith("me")
         self.path = fmu_for(interface, Path(fmu_path))
-        self.md = read_model_description(str(self.path))
+        self.md = model_description(self.path)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
         self.token = self.md.guid
         self.identifier = (self.md.modelExchange if self.me else self.md.coSimulation).modelIdentifier
-        self.dir = extract(str(self.path))
+        self.dir = extracted(self.path)
         platform = "x86_64-linux" if self.v3 else "linux64"
         self.lib = ctypes.CDLL(str(Path(self.dir) / "binaries" / platform / f"{self.identifier}.so"))
         self.log: list[tuple[int, str, str]] = []

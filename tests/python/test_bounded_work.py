@@ -31,7 +31,6 @@ import ctypes
 import math
 import multiprocessing as mp
 import struct
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -41,7 +40,7 @@ from hypothesis import strategies as st
 
 from deasim.resources import default_fmu_path
 from fmi_interfaces import DISCARD, ERROR, OK, WARNING, Driver
-from hypothesis_profiles import EXPLORE, examples
+from hypothesis_profiles import examples
 
 DATA = default_fmu_path().parent
 MODELS = {"ConstantForceDEA": DATA / "ConstantForceDEA.fmu", "ConstantForceDEA_Load": DATA / "ConstantForceDEA_Load.fmu",
@@ -236,19 +235,8 @@ def test_an_h_max_below_the_clock_resolution_is_refused_at_the_step_with_its_ran
 
 # -- forged states -------------------------------------------------------------------------------
 
-HEADER = struct.Struct("<IIQQQ")  # magic, format, payload size, GUID hash, checksum
+from fmu_state_blob import HEADER, forge  # noqa: E402
 
-
-def fnv1a(data: bytes) -> int:
-    h = 1469598103934665603
-    for b in data:
-        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
-def forge(blob: bytes, payload: bytes) -> bytes:
-    magic, fmt, _, guid, _ = HEADER.unpack_from(blob)
-    return HEADER.pack(magic, fmt, len(payload), guid, fnv1a(payload)) + payload
 
 
 def saved_blob(model: str) -> bytes:
@@ -332,3 +320,36 @@ def test_a_forged_state_is_refused_with_a_message_or_steps_within_the_budget(mod
     what, said, worst = q.get(timeout=5)
     assert said, f"{what} without a message (offset {offset}, {new!r})"
     assert worst <= 1.0, f"{worst:.2f} times the budget (offset {offset}, {new!r})"
+
+
+@pytest.mark.parametrize("field,value,fragment", [
+    ("solver.h_max", 7 * TINY, "solver.h_max = 3.45846e-323 is out of range: allowed range is 0 (no limit) or [2^-40"),
+    ("solver.h_max", 1e-300, "solver.h_max = 1e-300 is out of range"),
+    ("solver.max_conv_fails", 0, "solver.max_conv_fails = 0 is out of range: allowed range is integers 1 to 100"),
+    ("solver.max_err_test_fails", 1000, "solver.max_err_test_fails = 1000 is out of range"),
+    ("solver.max_steps", 2**31 - 1, "solver.max_steps = 2147483647 is out of range: allowed range is integers 1 to 1000000"),
+])
+def test_a_restored_state_is_checked_against_the_same_ranges_as_a_set_value(field, value, fragment):
+    """The saved solver settings, edited and re-checksummed (the low word of
+    h_max set to 7 made the next step hang before): refused, naming the field."""
+    marks = {"solver.h_max": 1.2345678e-3, "solver.max_conv_fails": 77, "solver.max_err_test_fails": 43,
+             "solver.max_steps": 55555}
+    d = Driver(MODELS["ConstantForceDEA"], "fmi2-cs")
+    try:
+        assert d.init(params=marks, inputs={"x": 0.02}) == OK
+        assert d.step(0.0, 0.01) == OK
+        s = d.get_state()
+        blob = d.serialize(s)
+        d.free_state(s)
+        payload = blob[HEADER.size:]
+        if field == "solver.h_max":
+            old, new = struct.pack("<d", marks[field]), struct.pack("<d", value)
+        else:
+            old, new = struct.pack("<i", marks[field]), struct.pack("<i", value)
+        assert payload.count(old) == 1, f"{field}'s mark is not unique in the state"
+        st_, _ = d.deserialize(forge(blob, payload.replace(old, new)))
+        assert st_ == ERROR
+        assert any(fragment in m for m in d.messages(ERROR)), d.messages(ERROR)[-2:]
+        assert d.step(0.01, 0.01) == OK  # the instance is as it was
+    finally:
+        d.free()

@@ -441,9 +441,9 @@ def test_the_sequence_that_once_failed_a_fresh_clone(iface):
     m = machine_for(iface)()
     m.start()
     try:
-        for rule in (m.enter_init, m.exit_init, lambda: m.step(h=0.01), m.enter_init, lambda: m.step(h=0.01)):
+        for call in (m.enter_init, m.exit_init, lambda: m.step(h=0.01), m.enter_init, lambda: m.step(h=0.01)):
             m.same_and_finite()
-            rule()
+            call()
         m.same_and_finite()
     finally:
         m.teardown()

@@ -249,21 +249,8 @@ def test_a_step_whose_energy_integral_overflows_is_discarded_not_ok():
 
 # -- restored states -------------------------------------------------------------------
 
-HEADER = struct.Struct("<IIQQQ")  # magic, format, payload size, GUID hash, checksum
+from fmu_state_blob import HEADER, forge  # noqa: E402
 
-
-def fnv1a(data: bytes) -> int:
-    h = 1469598103934665603
-    for b in data:
-        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
-def forge(blob: bytes, payload: bytes) -> bytes:
-    """The blob with a new payload and its checksum recomputed, as a tool that
-    edits or migrates states would write it."""
-    magic, fmt, size, guid, _ = HEADER.unpack_from(blob)
-    return HEADER.pack(magic, fmt, len(payload), guid, fnv1a(payload)) + payload
 
 
 def replace_double(payload: bytes, old: float, new: float) -> bytes:
