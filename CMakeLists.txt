@@ -35,6 +35,14 @@ endif()
 # one install per target, passed as SUNDIALS_ROOT; without it, Debian's
 # libsundials-dev (the documented fallback for the native target).
 set(SUNDIALS_ROOT "" CACHE PATH "Install prefix of a SUNDIALS built for this target (empty: the system's)")
+if(NOT "${SUNDIALS_ROOT}" STREQUAL "${DEA_SUNDIALS_ROOT_FOUND}")
+  # another SUNDIALS than the one found before: search again
+  unset(SUNDIALS_INCLUDE_DIR CACHE)
+  foreach(lib cvode sunlinsoldense sunmatrixdense nvecserial core)
+    unset(SUNDIALS_${lib} CACHE)
+  endforeach()
+  set(DEA_SUNDIALS_ROOT_FOUND "${SUNDIALS_ROOT}" CACHE INTERNAL "")
+endif()
 if(SUNDIALS_ROOT)
   set(sundials_hints HINTS "${SUNDIALS_ROOT}/include" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
   set(sundials_lib_hints HINTS "${SUNDIALS_ROOT}/lib" NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)

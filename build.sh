@@ -77,7 +77,7 @@ sundials_source() {
             [ "$(id -u)" -eq 0 ] || { say "run as root to add Debian's deb-src entry for SUNDIALS' source"; exit 1; }
             sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources >/etc/apt/sources.list.d/deasim-src.sources
         fi
-        { apt-get update && (cd "$dir" && apt-get source --download-only sundials="$SUNDIALS_VERSION*"); } \
+        { apt-get update && (cd "$dir" && apt-get source --download-only sundials); } \
             >"$LOGS/sundials-source.log" 2>&1 || fail_with_log "apt-get source sundials" "$LOGS/sundials-source.log"
     fi
     if [ "$(sha256sum "$tarball" 2>/dev/null | cut -d' ' -f1)" != "$SUNDIALS_SHA256" ]; then

@@ -1,0 +1,151 @@
+"""One FMU file for every platform: each of the six files carries its
+standard's binaries (FMI 2: linux64, win64; FMI 3: x86_64-linux,
+x86_64-windows, aarch64-linux), each binary exports exactly its standard's
+functions and needs nothing beyond the operating system, fmpy validates every
+file, and each binary of the position FMU runs the default 6 kV work cycle on
+its platform (natively, under wine64, under qemu-aarch64) with the portable
+driver bench/run_cycle.c built for that platform.
+
+Agreement with the native x86_64 run: the Linux binaries (x86_64 and aarch64)
+are bit for bit the same over all 56,000 steps and 22 outputs (the digest of
+every output's bits): the code is compiled as ISO C11 and SUNDIALS with
+-ffp-contract=off, so no target fuses a multiply and an add, and glibc's
+libm is the same on both.  The Windows binary calls msvcrt's libm (exp, log,
+pow, acos), whose last bits differ from glibc's; CVODE's step-size control
+carries those into its steps, and the outputs agree to WINDOWS_BOUND of
+their values.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from deasim.resources import default_fmu_path
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = default_fmu_path().parent
+MODELS = ("ConstantForceDEA", "ConstantForceDEA_Load", "LoadSpringDamper")
+PLATFORMS = {2: ("linux64", "win64"), 3: ("x86_64-linux", "x86_64-windows", "aarch64-linux")}
+WINDOWS_BOUND = 1e-8
+FALLBACK = os.environ.get("DEA_SUNDIALS") == "debian"  # native binaries only
+pytestmark = pytest.mark.skipif(FALLBACK, reason="DEA_SUNDIALS=debian builds the native binaries only")
+
+WINE = shutil.which("wine64") or ("/usr/lib/wine/wine64" if Path("/usr/lib/wine/wine64").exists() else None)
+RUNNERS = {  # platform: (the driver built for it, how it is started)
+    "x86_64-linux": (ROOT / "build" / "run_cycle", []),
+    "linux64": (ROOT / "build" / "run_cycle", []),
+    "x86_64-windows": (ROOT / "build-x86_64-windows" / "run_cycle.exe", [WINE]),
+    "win64": (ROOT / "build-x86_64-windows" / "run_cycle.exe", [WINE]),
+    "aarch64-linux": (ROOT / "build-aarch64-linux" / "run_cycle", ["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu"]),
+}
+
+
+def fmu_file(model: str, v: int) -> Path:
+    return DATA / (f"{model}.fmu" if v == 2 else f"{model}-fmi3.fmu")
+
+
+def extract_binary(fmu: Path, platform: str, into: Path) -> Path:
+    with zipfile.ZipFile(fmu) as z:
+        names = [n for n in z.namelist() if n.startswith(f"binaries/{platform}/") and not n.endswith("/")]
+        assert len(names) == 1, (fmu.name, platform, names)
+        z.extract(names[0], into)
+        return into / names[0]
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("v", [2, 3])
+def test_every_file_carries_its_standards_platforms(model, v):
+    with zipfile.ZipFile(fmu_file(model, v)) as z:
+        platforms = {n.split("/")[1] for n in z.namelist() if n.startswith("binaries/") and n.count("/") == 2
+                     and not n.endswith("/")}
+    assert platforms == set(PLATFORMS[v])
+
+
+def exported_and_needed(binary: Path) -> tuple[set[str], set[str]]:
+    """Exported function names and the shared libraries a binary needs."""
+    if binary.suffix == ".dll":
+        out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(binary)], capture_output=True, text=True,
+                             check=True).stdout
+        needed = set(re.findall(r"DLL Name: (\S+)", out))
+        table = out.split("[Ordinal/Name Pointer] Table")[1] if "[Ordinal/Name Pointer] Table" in out else ""
+        exported = set(re.findall(r"\]\s+(fmi[23]\w+)", table))
+        return exported, needed
+    tool = "aarch64-linux-gnu-readelf" if "aarch64" in str(binary) else "readelf"
+    dyn = subprocess.run([tool, "-d", str(binary)], capture_output=True, text=True, check=True).stdout
+    needed = set(re.findall(r"Shared library: \[([^\]]+)\]", dyn))
+    syms = subprocess.run([tool, "--dyn-syms", "-W", str(binary)], capture_output=True, text=True, check=True).stdout
+    exported = {line.split()[-1] for line in syms.splitlines()
+                if " FUNC " in line and " GLOBAL " in line and " UND " not in line}
+    return exported, needed
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("v", [2, 3])
+def test_each_binary_exports_its_standard_and_needs_only_the_system(model, v, tmp_path):
+    from test_fmu_package import FMI2_FUNCTIONS
+    from test_interfaces import FMI3_FUNCTIONS
+
+    want = set(FMI2_FUNCTIONS if v == 2 else FMI3_FUNCTIONS)
+    for platform in PLATFORMS[v]:
+        binary = extract_binary(fmu_file(model, v), platform, tmp_path)
+        exported, needed = exported_and_needed(binary)
+        assert exported == want, (platform, sorted(exported ^ want))
+        if binary.suffix == ".dll":
+            # the Windows system's DLLs only: no libgcc, libwinpthread or libstdc++
+            assert {n.lower() for n in needed} <= {"kernel32.dll", "msvcrt.dll"}, (platform, needed)
+        else:
+            assert all(re.match(r"lib(c|m)\.so\.6$|ld-linux", n) for n in needed), (platform, needed)
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("v", [2, 3])
+def test_fmpy_validates_every_file(model, v):
+    from fmpy.validation import validate_fmu
+
+    problems = validate_fmu(str(fmu_file(model, v)))
+    assert problems == [], problems
+
+
+def run(platform: str, v: int, binary: Path, token: str) -> dict[str, str]:
+    driver, prefix = RUNNERS[platform]
+    assert driver.exists(), f"{driver} is missing: ./build.sh builds it"
+    assert all(prefix), f"no runner for {platform}: ./build.sh test installs wine64 and qemu-user"
+    env = dict(os.environ, WINEDEBUG="-all")
+    out = subprocess.run([*prefix, str(driver), str(v), str(binary), token], capture_output=True, text=True,
+                         timeout=600, env=env)
+    assert out.returncode == 0, (platform, out.stdout, out.stderr[-2000:])
+    lines = out.stdout.splitlines()
+    digest = re.search(r"digest (\w+)", out.stdout).group(1)
+    values = dict(zip(lines[2].split()[::2], map(float, lines[2].split()[1::2])))
+    return {"digest": digest, "values": values, "solver": lines[3]}
+
+
+@pytest.fixture(scope="module")
+def native(tmp_path_factory) -> dict:
+    from fmpy import read_model_description
+
+    tmp = tmp_path_factory.mktemp("native")
+    fmu = fmu_file("ConstantForceDEA", 2)
+    token = read_model_description(str(fmu)).guid
+    return {"token": token, **run("linux64", 2, extract_binary(fmu, "linux64", tmp), token)}
+
+
+@pytest.mark.parametrize("v,platform", [(2, "win64"), (3, "x86_64-linux"), (3, "x86_64-windows"),
+                                        (3, "aarch64-linux")])
+def test_each_binary_runs_the_work_cycle_on_its_platform_as_the_native_one(native, v, platform, tmp_path):
+    binary = extract_binary(fmu_file("ConstantForceDEA", v), platform, tmp_path)
+    got = run(platform, v, binary, native["token"])
+    print(f"{platform} (FMI {v}): digest {got['digest']} (native {native['digest']}); {got['solver']}")
+    if "windows" in platform or platform == "win64":
+        for name, value in native["values"].items():
+            assert got["values"][name] == pytest.approx(value, rel=WINDOWS_BOUND, abs=1e-300), name
+    else:
+        assert got["digest"] == native["digest"], "not bit for bit the native run"
+        assert got["values"] == native["values"]
