@@ -7,6 +7,10 @@
  * is meant to: natively, under wine64, under qemu-aarch64.
  *
  * Usage: run_cycle FMI_VERSION(2|3) BINARY TOKEN [tolerance]
+ *        run_cycle FMI_VERSION(2|3) BINARY TOKEN any SECONDS VR...
+ * The second form drives any of the project's FMUs at its default inputs for
+ * SECONDS in 1 ms steps and digests the Real outputs VR... (the load FMU
+ * moving under the film's and the frame's forces, the spring-damper at rest).
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -81,7 +85,9 @@ int main(int argc, char **argv)
         return 2;
     }
     const int v3 = strcmp(argv[1], "3") == 0;
-    const double tol = argc > 4 ? atof(argv[4]) : 1e-6;
+    /* "any": no inputs of the work cycle, the outputs named on the command line */
+    const int any = argc > 4 && strcmp(argv[4], "any") == 0;
+    const double tol = argc > 4 && !any ? atof(argv[4]) : 1e-6;
     Library lib = open_library(argv[2]);
     if (!lib) {
         fprintf(stderr, "cannot load %s\n", argv[2]);
@@ -89,9 +95,14 @@ int main(int argc, char **argv)
     }
     const fmi2ValueReference in_vr[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
     fmi2ValueReference out_vr[NOUT];
+    size_t nout = NOUT;
     for (int i = 0; i < NOUT; ++i) out_vr[i] = (fmi2ValueReference)(101 + i);
+    if (any) {
+        nout = 0;
+        for (int i = 6; i < argc && nout < NOUT; ++i) out_vr[nout++] = (fmi2ValueReference)atoi(argv[i]);
+    }
     const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
-    const double h = 1e-3, t_end = 56.0;
+    const double h = 1e-3, t_end = any ? (argc > 5 ? atof(argv[5]) : 1.0) : 56.0;
     const long n = (long)(t_end / h + 0.5);
     double out[NOUT], u[4];
     int stats[4] = {0};
@@ -112,15 +123,15 @@ int main(int argc, char **argv)
         fmi2SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
         fmi2EnterInitializationMode(c);
         cycle_state(0.0, u);
-        fmi2SetReal(c, in_vr, 4, u);
+        if (!any) fmi2SetReal(c, in_vr, 4, u);
         if (fmi2ExitInitializationMode(c) > fmi2Warning) return fprintf(stderr, "initialisation failed\n"), 1;
         for (long i = 0; i < n; ++i) {
             const double t = (double)i * h;
             cycle_state(t, u);
-            fmi2SetReal(c, in_vr, 4, u);
+            if (!any) fmi2SetReal(c, in_vr, 4, u);
             if (fmi2DoStep(c, t, h, fmi2True) > fmi2Warning) return fprintf(stderr, "step failed at %g\n", t), 1;
-            fmi2GetReal(c, out_vr, NOUT, out);
-            digest = fnv(digest, out, NOUT);
+            fmi2GetReal(c, out_vr, nout, out);
+            digest = fnv(digest, out, nout);
         }
         fmi2GetInteger(c, stat_vr, 4, stats);
         fmi2FreeInstance(c);
@@ -138,23 +149,28 @@ int main(int argc, char **argv)
         if (!c) return fprintf(stderr, "fmi3InstantiateCoSimulation failed\n"), 1;
         fmi3EnterInitializationMode(c, fmi3True, tol, 0.0, fmi3False, 0.0);
         cycle_state(0.0, u);
-        fmi3SetFloat64(c, in_vr, 4, u, 4);
+        if (!any) fmi3SetFloat64(c, in_vr, 4, u, 4);
         if (fmi3ExitInitializationMode(c) > fmi3Warning) return fprintf(stderr, "initialisation failed\n"), 1;
         fmi3Boolean ev, term, early;
         fmi3Float64 last;
         for (long i = 0; i < n; ++i) {
             const double t = (double)i * h;
             cycle_state(t, u);
-            fmi3SetFloat64(c, in_vr, 4, u, 4);
+            if (!any) fmi3SetFloat64(c, in_vr, 4, u, 4);
             if (fmi3DoStep(c, t, h, fmi3True, &ev, &term, &early, &last) > fmi3Warning)
                 return fprintf(stderr, "step failed at %g\n", t), 1;
-            fmi3GetFloat64(c, out_vr, NOUT, out, NOUT);
-            digest = fnv(digest, out, NOUT);
+            fmi3GetFloat64(c, out_vr, nout, out, nout);
+            digest = fnv(digest, out, nout);
         }
         fmi3GetInt32(c, stat_vr, 4, stats, 4);
         fmi3FreeInstance(c);
     }
     printf("digest %016llx over %ld steps of 1 ms\n", (unsigned long long)digest, n);
+    if (any) {
+        for (size_t i = 0; i < nout; ++i) printf("%sy%u %.17g", i ? " " : "", (unsigned)out_vr[i], out[i]);
+        printf("\nsolver steps %d rhs %d jac %d restarts %d\n", stats[0], stats[1], stats[2], stats[3]);
+        return 0;
+    }
     printf("F_a %a F_f %a q %a i_B %a E_B %a\n", out[0], out[1], out[5], out[7], out[15]);
     printf("F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", out[0], out[1], out[5], out[7], out[15]);
     printf("solver steps %d rhs %d jac %d restarts %d\n", stats[0], stats[1], stats[2], stats[3]);

@@ -34,6 +34,7 @@ DATA = default_fmu_path().parent
 MODELS = ("ConstantForceDEA", "ConstantForceDEA_Load", "LoadSpringDamper")
 PLATFORMS = {2: ("linux64", "win64"), 3: ("x86_64-linux", "x86_64-windows", "aarch64-linux")}
 WINDOWS_BOUND = 1e-8
+
 FALLBACK = os.environ.get("DEA_SUNDIALS") == "debian"  # native binaries only
 pytestmark = pytest.mark.skipif(FALLBACK, reason="DEA_SUNDIALS=debian builds the native binaries only")
 
@@ -113,18 +114,43 @@ def test_fmpy_validates_every_file(model, v):
     assert problems == [], problems
 
 
-def run(platform: str, v: int, binary: Path, token: str) -> dict[str, str]:
+# the other two models at their default inputs: the outputs compared, over
+# (s) the load FMU's platform released at its start until just before it
+# reaches the stop (its impacts would turn the last bits of msvcrt's libm
+# into other event times), the spring-damper's second at rest
+OTHER_OUTPUTS = {"ConstantForceDEA_Load": [101, 102, 106, 161, 162, 163, 166, 170],
+                 "LoadSpringDamper": [101, 102, 103]}
+OTHER_SECONDS = {"ConstantForceDEA_Load": 0.01, "LoadSpringDamper": 1.0}
+# the load FMU's platform is a state CVODE integrates: msvcrt's last bits
+# change its sequence of steps, and its
+# Windows run agrees at the scale of the tolerance, 10 rtol (rtol = 1e-6)
+WINDOWS_BOUND_LOAD = 1e-5
+
+
+def run(platform: str, v: int, binary: Path, token: str, outputs: list[int] | None = None,
+        seconds: float = 1.0) -> dict:
     driver, prefix = RUNNERS[platform]
     assert driver.exists(), f"{driver} is missing: ./build.sh builds it"
     assert all(prefix), f"no runner for {platform}: ./build.sh test installs wine64 and qemu-user"
     env = dict(os.environ, WINEDEBUG="-all")
-    out = subprocess.run([*prefix, str(driver), str(v), str(binary), token], capture_output=True, text=True,
-                         timeout=600, env=env)
+    extra = ["any", str(seconds), *map(str, outputs)] if outputs else []
+    out = subprocess.run([*prefix, str(driver), str(v), str(binary), token, *extra], capture_output=True,
+                         text=True, timeout=600, env=env)
     assert out.returncode == 0, (platform, out.stdout, out.stderr[-2000:])
     lines = out.stdout.splitlines()
     digest = re.search(r"digest (\w+)", out.stdout).group(1)
-    values = dict(zip(lines[2].split()[::2], map(float, lines[2].split()[1::2])))
-    return {"digest": digest, "values": values, "solver": lines[3]}
+    row = lines[1] if outputs else lines[2]
+    values = dict(zip(row.split()[::2], map(float, row.split()[1::2])))
+    return {"digest": digest, "values": values, "solver": lines[-1]}
+
+
+def agree(platform: str, got: dict, native: dict, bound: float = WINDOWS_BOUND) -> None:
+    if "windows" in platform or platform == "win64":
+        for name, value in native["values"].items():
+            assert got["values"][name] == pytest.approx(value, rel=bound, abs=1e-300), name
+    else:
+        assert got["digest"] == native["digest"], "not bit for bit the native run"
+        assert got["values"] == native["values"]
 
 
 @pytest.fixture(scope="module")
@@ -143,9 +169,22 @@ def test_each_binary_runs_the_work_cycle_on_its_platform_as_the_native_one(nativ
     binary = extract_binary(fmu_file("ConstantForceDEA", v), platform, tmp_path)
     got = run(platform, v, binary, native["token"])
     print(f"{platform} (FMI {v}): digest {got['digest']} (native {native['digest']}); {got['solver']}")
-    if "windows" in platform or platform == "win64":
-        for name, value in native["values"].items():
-            assert got["values"][name] == pytest.approx(value, rel=WINDOWS_BOUND, abs=1e-300), name
-    else:
-        assert got["digest"] == native["digest"], "not bit for bit the native run"
-        assert got["values"] == native["values"]
+    agree(platform, got, native)
+
+
+@pytest.mark.parametrize("model", list(OTHER_OUTPUTS))
+@pytest.mark.parametrize("v", [2, 3])
+def test_the_other_models_binaries_run_on_their_platforms_as_the_native_ones(model, v, tmp_path):
+    from fmpy import read_model_description
+
+    fmu = fmu_file(model, v)
+    md = read_model_description(str(fmu))
+    token = md.guid if v == 2 else md.instantiationToken
+    native_platform = PLATFORMS[v][0]
+    native = run(native_platform, v, extract_binary(fmu, native_platform, tmp_path / "native"), token,
+                 OTHER_OUTPUTS[model], OTHER_SECONDS[model])
+    for platform in PLATFORMS[v][1:]:
+        got = run(platform, v, extract_binary(fmu, platform, tmp_path / platform), token, OTHER_OUTPUTS[model],
+                  OTHER_SECONDS[model])
+        print(f"{model} {platform} (FMI {v}): digest {got['digest']} (native {native['digest']}); {got['solver']}")
+        agree(platform, got, native, WINDOWS_BOUND_LOAD if model == "ConstantForceDEA_Load" else WINDOWS_BOUND)
