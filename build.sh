@@ -203,6 +203,9 @@ test)
         tests/python/test_call_table.py tests/python/test_bounded_work.py
     ;;
 bench)
+    command -v valgrind >/dev/null 2>&1 || { say "installing valgrind (callgrind counts the instructions)";
+        DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends valgrind >"$LOGS/apt-valgrind.log" 2>&1 \
+            || fail_with_log "apt-get install valgrind" "$LOGS/apt-valgrind.log"; }
     "$PY" -m deasim bench --fit
     ;;
 *)

@@ -1,7 +1,8 @@
 /* Cost of fmi2DoStep on the default work cycle, timed from C with no Python
  * between steps: the FMU is loaded with dlopen like any FMI master does.
  *
- * Usage: bench_dostep FMU_BINARY.so GUID [repeats [tolerance [max_order]]], GUID - for the built one
+ * Usage: bench_dostep FMU_BINARY.so GUID [repeats [tolerance [max_order [step]]]], GUID - for the
+ * built one; with a step (s), only the default cycle at that communication step (for callgrind)
  * Prints, for communication steps of 1 ms and 10 ms, the median ns per
  * doStep (inputs set before each), and CVODE's steps, RHS and Jacobian
  * evaluations and restarts per doStep. */
@@ -171,6 +172,12 @@ int main(int argc, char **argv)
     Api api = {fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2SetReal,
                fmi2GetReal, fmi2GetInteger, fmi2SetInteger, fmi2DoStep, fmi2Reset};
     const Cycle cyc = make_cycle(0.8e-3);
+    if (argc > 6) { /* one communication step only */
+        const int rc = run_cycle(&api, c, &cyc, atof(argv[6]), repeats, tol, max_order, 0);
+        fmi2FreeInstance(c);
+        dlclose(lib);
+        return rc;
+    }
     printf("fmi2DoStep on the default work cycle (%.0f s, 6 kV, 14-36 mm, 0.8 mm/s), tolerance %g, "
            "max order %d, median of %d runs\n", 2.0 * cyc.t_move, tol, max_order, repeats);
     printf("%10s %12s %10s %10s %10s %12s %12s %12s\n", "step (s)", "doSteps", "ns/step", "min ns",

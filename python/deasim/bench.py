@@ -52,6 +52,44 @@ def c_driver(repeats: int) -> str:
     return out.stdout + out.stderr
 
 
+def callgrind_per_step(steps: tuple[float, ...] = (1e-3, 1e-2, 0.1)) -> str:
+    """Instructions per fmi2DoStep from callgrind (deterministic, unlike
+    times on a shared machine): the C driver on the packaged FMU's binary,
+    the default 6 kV cycle at tolerance 1e-6, counting inside fmi2DoStep."""
+    import os
+    import re
+    import shutil
+    import tempfile
+
+    from fmpy import extract, read_model_description
+
+    exe = data_dir() / "bench_dostep"
+    if shutil.which("valgrind") is None or not exe.exists():
+        return "(callgrind: valgrind or the C driver is missing; ./build.sh bench installs valgrind)"
+    fmu = default_fmu_path()
+    unzipped = extract(str(fmu))
+    lines = []
+    try:
+        so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA.so"
+        guid = read_model_description(str(fmu)).guid
+        for h in steps:
+            with tempfile.TemporaryDirectory() as tmp:
+                out_file = os.path.join(tmp, "cg.out")
+                run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
+                                      "--toggle-collect=fmi2DoStep", str(exe), str(so), guid, "1", "1e-6", "5",
+                                      repr(h)], capture_output=True, text=True, timeout=1800)
+                total = re.search(r"Collected : (\d+)", run.stderr)
+                n = re.search(r"^\s*\S+\s+(\d+)\s", run.stdout, re.M)
+                if not (total and n):
+                    lines.append(f"  {h:g} s steps: callgrind gave no count ({run.stderr[-200:]})")
+                    continue
+                lines.append(f"  {h:g} s steps: {int(total.group(1)) / int(n.group(1)):,.0f} instructions per "
+                             f"fmi2DoStep ({int(n.group(1))} steps)")
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+    return "\n".join(lines)
+
+
 def fmpy_low_level(dt: float, repeats: int) -> tuple[float, int]:
     """Microseconds per step of deasim's step loop (fmpy's ctypes bindings:
     SetReal, DoStep, GetReal of every output each step)."""
@@ -143,6 +181,8 @@ def main(args: argparse.Namespace) -> int:
     print(f"machine: {machine()}")
     print("\n== C driver (dlopen, no Python between steps)")
     print(c_driver(max(repeats, 3)).rstrip())
+    print("\n== callgrind: instructions inside fmi2DoStep (deterministic)")
+    print(callgrind_per_step())
     print("\n== through Python (default work cycle, tolerance 1e-6, median of runs)")
     for dt in (1e-3, 1e-2):
         us, n = fmpy_low_level(dt, repeats)
