@@ -78,7 +78,7 @@ sundials_source() {
             sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources >/etc/apt/sources.list.d/deasim-src.sources
         fi
         { apt-get update && (cd "$dir" && apt-get source --download-only sundials); } \
-            >"$LOGS/sundials-source.log" 2>&1 || fail_with_log "apt-get source sundials" "$LOGS/sundials-source.log"
+            >"$LOGS/sundials-source.log" 2>&1 || fail_with_log "apt-get source sundials (expected $SUNDIALS_TARBALL, sha256 $SUNDIALS_SHA256)" "$LOGS/sundials-source.log"
     fi
     if [ "$(sha256sum "$tarball" 2>/dev/null | cut -d' ' -f1)" != "$SUNDIALS_SHA256" ]; then
         say "FAILED: $tarball is missing or not the expected one: expected $SUNDIALS_TARBALL with sha256 $SUNDIALS_SHA256"
