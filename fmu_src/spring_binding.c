@@ -28,7 +28,8 @@ ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
 int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
 {
     (void)t, (void)tick;
-    return given->x == tr->in.x && given->v == tr->in.v;
+    /* both inputs are held: the same up to rounding, as every binding judges them */
+    return model_same_up_to_rounding(given->x, tr->in.x) && model_same_up_to_rounding(given->v, tr->in.v);
 }
 
 int model_input_starts_trajectory(unsigned vr)

@@ -169,7 +169,7 @@ def test_committed_reference_results_still_hold(act):
     problems = [f"{name}: {p}" for name, ps in report.items() for p in ps]
     assert not problems, "\n".join(problems[:30]) + (
         "\nThe model's results changed beyond the reference tolerance. If intended, run "
-        "`python -m deasim reference --update` and commit tests/reference/*.csv.")
+        "`python -m deasim reference --update` and commit python/deasim/data/reference/*.csv.")
 
 
 def test_reference_comparison_catches_a_change(act):
