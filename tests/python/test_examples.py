@@ -1,0 +1,55 @@
+"""The shipped examples run: the Monte Carlo sweep of examples/ (shortened
+to a handful of samples, fed the designed frame it names), and the designed
+frame itself, which must still be the default film's flat-thrust design."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def test_the_sweep_example_runs_every_sample_on_the_designed_frame(tmp_path):
+    spec = json.loads((EXAMPLES / "sweep-hinge-spread.json").read_text())
+    spec["samples"] = 4  # 500 in the example
+    spec["params"] = str(EXAMPLES / spec["params"])
+    short = tmp_path / "sweep.json"
+    short.write_text(json.dumps(spec))
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "deasim", "sweep", str(short), "--workers", "1", "--out", str(out),
+                        "--quiet"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    rows = list(csv.DictReader(next(out.glob("*.csv")).open()))
+    assert len(rows) == 4
+    for row in rows:
+        for name in spec["summaries"]:
+            assert row.get(name) not in (None, ""), (name, row)
+    # a few percent of spread in the joints keeps the designed frame's band small
+    assert all(float(row["on_thrust_band_percent_of_F_ref"]) < 50 for row in rows), rows
+
+
+def test_the_designed_frame_example_is_the_default_films_flat_thrust_design():
+    from deasim import Actuator
+    from deasim.scenarios import thrust
+
+    values = json.loads((EXAMPLES / "frame-designed.json").read_text())["values"]
+    with Actuator(**values) as act:
+        summary = thrust(act).summary
+    assert summary["on_thrust_band_percent_of_F_ref"] < 5.0, summary
+
+
+def test_the_slider_offset_study_runs_and_checks_itself_against_eq_38():
+    """The Python-only study of an offset slider line: its first check is that
+    the offset basis at e = 0 equals the seed's eq. (38)."""
+    import re
+
+    r = subprocess.run([sys.executable, str(EXAMPLES / "slider_offset_study.py")], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    check = float(re.search(r"e=0 check (\S+)", r.stdout).group(1))
+    assert check < 1e-8, r.stdout
+    assert "offset band" in r.stdout and "band check" in r.stdout, r.stdout
