@@ -2,6 +2,7 @@
 # ./build.sh          install what is missing, build every FMU and the wheel build/dist/deasim-*.whl
 # ./build.sh demo     ... then run the seed's work cycle and write figures to out/demo/
 # ./build.sh test     ... then run every test (C unit tests, FMU tests, harness tests)
+# ./build.sh test-fast ... then the C unit tests and the unit-level FMU tests (about 30 s)
 # ./build.sh bench    ... then print the benchmarks
 # Idempotent and quiet when nothing changed; logs of each stage go to build/logs/.
 set -euo pipefail
@@ -34,6 +35,8 @@ python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt+=(python3-venv)
 # the report page of `deasim paper` is checked in a real browser when tests run
 if [ "${1:-build}" = test ]; then
     command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
+fi
+if [ "${1:-build}" = test ] || [ "${1:-build}" = test-fast ]; then
     # each platform's binary runs in a test: Windows under wine64, aarch64 under qemu
     if [ "${DEA_SUNDIALS:-source}" != debian ]; then
         command -v wine64 >/dev/null 2>&1 || [ -x /usr/lib/wine/wine64 ] || need_apt+=(wine64)
@@ -202,6 +205,18 @@ test)
         tests/python/test_every_interface.py tests/python/test_interfaces.py tests/python/test_load_fmu.py \
         tests/python/test_call_table.py tests/python/test_bounded_work.py
     ;;
+test-fast)
+    # the edit loop: the C unit tests and the unit-level FMI tests (the standard's
+    # call tables, the package, bad values, behaviour, accuracy, the platforms)
+    say "== C unit tests (ctest)"
+    (cd build && ctest --output-on-failure)
+    say "== unit-level FMU tests (pytest, $(nproc) workers)"
+    "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider -k "not random_call_sequences and not self_contained" \
+        tests/python/test_call_table.py tests/python/test_fmu_package.py tests/python/test_bad_inputs.py \
+        tests/python/test_fmi_behaviour.py tests/python/test_profiles.py tests/python/test_seed_equations.py \
+        tests/python/test_twin.py tests/python/test_every_interface.py tests/python/test_accuracy.py \
+        tests/python/test_platforms.py
+    ;;
 bench)
     command -v valgrind >/dev/null 2>&1 || { say "installing valgrind (callgrind counts the instructions)";
         DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends valgrind >"$LOGS/apt-valgrind.log" 2>&1 \
@@ -209,6 +224,6 @@ bench)
     "$PY" -m deasim bench --fit
     ;;
 *)
-    say "usage: $0 [build|demo|test|bench]"; exit 2
+    say "usage: $0 [build|demo|test|test-fast|bench]"; exit 2
     ;;
 esac
