@@ -24,7 +24,6 @@
 #define ME INST_ME
 #define BOTH INST_BOTH
 #define ALL_MODES MODE_ANY
-#define INITIALIZED (MODE_EVENT | MODE_CONTINUOUS | MODE_CS_RUNNING)
 
 typedef InstAllowed Allowed;
 
@@ -32,15 +31,15 @@ static const Allowed A_SETUP = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_ENTER_INIT = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_EXIT_INIT = {BOTH, MODE_INIT};
 /* ME: Event and Continuous-Time Mode; CS: stepComplete and stepFailed */
-static const Allowed A_TERMINATE = {BOTH, INITIALIZED};
+static const Allowed A_TERMINATE = {BOTH, MODE_RUNNING};
 static const Allowed A_ANY = {BOTH, ALL_MODES};
 /* fmi2GetXXX: condition 2 in Initialization Mode, never in instantiated */
-static const Allowed A_GET = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
+static const Allowed A_GET = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
 /* fmi2SetReal: 1, 3, 4 and 5 (ME); 1, 3 and 6 (CS, stepComplete only) */
 static const Allowed A_SET_REAL = {BOTH, MODE_INSTANTIATED | MODE_INIT | MODE_EVENT | MODE_CONTINUOUS | MODE_STEP_COMPLETE};
 /* fmi2SetInteger, Boolean, String: not in Continuous-Time Mode */
 static const Allowed A_SET_DISCRETE = {BOTH, MODE_INSTANTIATED | MODE_INIT | MODE_EVENT | MODE_STEP_COMPLETE};
-static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
+static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
 /* Co-Simulation */
 static const Allowed A_DO_STEP = {CS, MODE_STEP_COMPLETE}; /* after fmi2Discard: fmi2SetFMUstate, then fmi2DoStep */
 static const Allowed A_CANCEL_STEP = {CS, 0};               /* stepInProgress only, never reached here */

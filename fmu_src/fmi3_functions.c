@@ -24,13 +24,12 @@ typedef InstAllowed Allowed;
  * returning fmi3Discard does not leave: "the computation may continue").
  * The tests hold these masks against the same lists written from the
  * standard's text (tests/python/test_call_table.py). */
-#define INITIALIZED (MODE_EVENT | MODE_CONTINUOUS | MODE_CS_RUNNING)
 static const Allowed A_ANY = {BOTH, MODE_ANY}; /* FMU State Settable: every state */
 static const Allowed A_ENTER_INIT = {BOTH, MODE_INSTANTIATED};
 static const Allowed A_EXIT_INIT = {BOTH, MODE_INIT};
-static const Allowed A_TERMINATE = {BOTH, INITIALIZED};
-static const Allowed A_GET = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
-static const Allowed A_SET = {BOTH, MODE_INSTANTIATED | MODE_INIT | INITIALIZED};
+static const Allowed A_TERMINATE = {BOTH, MODE_RUNNING};
+static const Allowed A_GET = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
+static const Allowed A_SET = {BOTH, MODE_INSTANTIATED | MODE_INIT | MODE_RUNNING};
 static const Allowed A_DO_STEP = {CS, MODE_CS_RUNNING};
 static const Allowed A_SET_TIME = {ME, MODE_CONTINUOUS};
 static const Allowed A_SET_STATES = {ME, MODE_CONTINUOUS};
@@ -41,7 +40,7 @@ static const Allowed A_EVENT_MODE = {ME, MODE_CONTINUOUS};
 static const Allowed A_UPDATE_DISCRETE = {ME, MODE_EVENT};
 static const Allowed A_CONTINUOUS = {ME, MODE_EVENT};
 static const Allowed A_COMPLETED_STEP = {ME, MODE_CONTINUOUS};
-static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | INITIALIZED | MODE_TERMINATED};
+static const Allowed A_DIRECTIONAL = {BOTH, MODE_INIT | MODE_RUNNING | MODE_TERMINATED};
 
 static const char *mode_text(InstMode m)
 {

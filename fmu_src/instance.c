@@ -520,7 +520,8 @@ InstStatus inst_reset(Instance *c)
     return INST_OK;
 }
 
-/* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's magnitude. */
+/* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's
+ * magnitude (at least 1 s). */
 static double clock_resolution(double t) { return ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40); }
 
 /* ---- getters and setters ----------------------------------------------------------- */
@@ -772,9 +773,7 @@ InstStatus inst_set_bool(Instance *c, const char *fn, const unsigned vr[], size_
 
 /* ---- Co-Simulation step --------------------------------------------------------------- */
 
-/* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's
- * magnitude (at least 1 s). */
-
+/* t on the FMU's clock: rounded to its resolution there (clock_resolution). */
 static double clock_tick(double t)
 {
     const double q = clock_resolution(t);
@@ -898,10 +897,11 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
     /* solver.max_steps bounds the internal steps of the whole doStep, the
      * advances between the model's events together */
     const long steps_at_start = solver_stats(c->solver).steps;
+    long budget = lim.max_steps;
     for (;;) {
         t_reached = clock_end;
         root = -1;
-        solver_set_step_budget(c->solver, lim.max_steps - (solver_stats(c->solver).steps - steps_at_start));
+        solver_set_step_budget(c->solver, budget);
         if (solver_advance(c->solver, clock_end, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
             /* the FMU stays exactly at the start of the failed step */
             s->restart_pending = 1;
@@ -931,7 +931,8 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
             restart_next = changed; /* at the step's end: the next step starts from the new state */
             break;
         }
-        if (lim.max_steps - (solver_stats(c->solver).steps - steps_at_start) < 1) {
+        budget = lim.max_steps - (solver_stats(c->solver).steps - steps_at_start);
+        if (budget < 1) {
             s->restart_pending = 1;
             s->mode = MODE_STEP_FAILED;
             LOG_DISCARD(c, "%s from t = %s s with h = %s s failed: it needed more than solver.max_steps = %d internal "
@@ -1102,8 +1103,7 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
 InstStatus inst_enter_event_mode(Instance *c)
 {
     me_settle_inputs(&c->s);
-    /* the environment's solver restarts after the event; an input jump that
-     * asked for it is reported by the update (states_changed) */
+    /* the environment's solver restarts after the event */
     c->s.t_evaluated = -INFINITY;
     c->s.mode = MODE_EVENT;
     c->s.outputs_dirty = 1;

@@ -28,7 +28,7 @@ typedef enum {
 #define MODE_ANY 0x7f
 #define MODE_CS_RUNNING (MODE_STEP_COMPLETE | MODE_STEP_FAILED)
 #define MODE_ME_RUNNING (MODE_EVENT | MODE_CONTINUOUS)
-#define MODE_RUNNING (MODE_CS_RUNNING | MODE_ME_RUNNING)
+#define MODE_RUNNING (MODE_CS_RUNNING | MODE_ME_RUNNING) /* FMI 3's super state Initialized */
 
 /* Log categories, the same table for the runtime and both model descriptions. */
 #define INST_LOG_CATEGORIES(C)                                                                    \

@@ -169,6 +169,21 @@ def me_calls(d: Driver, model: str, value: float) -> tuple:
     return (value, "evaluated", OK, True, 0.0)
 
 
+def in_child(target: Any, args: tuple, what: str) -> Any:
+    """target(*args, queue) in a forked child that must end within
+    CHILD_SECONDS (a call that never returned would hang it); what it put."""
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=target, args=(*args, q))
+    p.start()
+    p.join(CHILD_SECONDS)
+    if p.is_alive():
+        p.kill()
+        pytest.fail(f"{what}: a call did not return within {CHILD_SECONDS} s")
+    assert p.exitcode == 0, f"{what}: the child died (exit code {p.exitcode})"
+    return q.get(timeout=5)
+
+
 def parameter_cases() -> list[tuple[str, str, str]]:
     from fmpy import read_model_description
 
@@ -192,16 +207,7 @@ def test_every_parameter_at_its_limits_gives_steps_that_return_within_the_budget
 
     var = {v.name: v for v in read_model_description(str(MODELS[model])).modelVariables}[name]
     values = values_for(var)
-    ctx = mp.get_context("fork")
-    q = ctx.Queue()
-    p = ctx.Process(target=run_values, args=(model, interface, name, values, q))
-    p.start()
-    p.join(CHILD_SECONDS)
-    if p.is_alive():
-        p.kill()
-        pytest.fail(f"{name} on {interface}: a call did not return within {CHILD_SECONDS} s")
-    assert p.exitcode == 0, f"the child died (exit code {p.exitcode})"
-    results = q.get(timeout=5)
+    results = in_child(run_values, (model, interface, name, values), f"{name} on {interface}")
     assert len(results) == len(values)
     for value, what, status, said, worst in results:
         if status not in (OK, WARNING):
@@ -272,8 +278,8 @@ def restore_and_step(model: str, blob: bytes, queue: Any) -> None:
         if st_ != OK:
             queue.put(("refused", bool(d.messages(ERROR)), 0.0))
             return
-        limits = {n: float(d.get_int(n)) if n != "solver.h_max" else 0.0
-                  for n in ("solver.max_steps", "solver.max_err_test_fails", "solver.max_conv_fails")}
+        limits = {n: float(d.get_int(n)) for n in ("solver.max_steps", "solver.max_err_test_fails",
+                                                   "solver.max_conv_fails")}
         _, t = d.real_status()
         worst = 0.0
         for k in range(3):
@@ -308,16 +314,8 @@ def test_a_forged_state_is_refused_with_a_message_or_steps_within_the_budget(mod
         new = raw[:4].ljust(4, b"\0")
     payload[offset:offset + len(new)] = new
     payload = payload[:len(blob) - HEADER.size]
-    ctx = mp.get_context("fork")
-    q = ctx.Queue()
-    p = ctx.Process(target=restore_and_step, args=(model, forge(blob, bytes(payload)), q))
-    p.start()
-    p.join(CHILD_SECONDS)
-    if p.is_alive():
-        p.kill()
-        pytest.fail(f"a forged state (offset {offset}, {new!r}) made a step that did not return")
-    assert p.exitcode == 0, f"the child died (exit code {p.exitcode})"
-    what, said, worst = q.get(timeout=5)
+    what, said, worst = in_child(restore_and_step, (model, forge(blob, bytes(payload))),
+                                 f"a forged state (offset {offset}, {new!r})")
     assert said, f"{what} without a message (offset {offset}, {new!r})"
     assert worst <= 1.0, f"{worst:.2f} times the budget (offset {offset}, {new!r})"
 
