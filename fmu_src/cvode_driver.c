@@ -34,7 +34,12 @@ struct Solver {
     N_Vector ydky;      /* scratch for the interpolated states */
     SUNMatrix A;
     SUNLinearSolver LS;
-    double t_solver; /* where the state handed out last lies */
+    double t_solver; /* where CVODE's last internal step ended (it may lie past t_out) */
+    double t_out;      /* where the state handed out last lies (quadratures integrated up to it) */
+    double t_returned; /* the time CVODE returned last (a root can lie before t_solver) */
+    /* a root CVODE found past the last t_end, reported by the advance that reaches it */
+    int pending_root;
+    double t_pending_root;
     long max_steps;  /* internal steps allowed within one advance */
     int initialised; /* CVodeInit has been called */
     int roots_on;    /* the root functions are watched */
@@ -181,7 +186,8 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
         yv[i] = y[i];
         av[i] = rtol * scale[i];
     }
-    s->t_solver = t;
+    s->t_solver = s->t_out = s->t_returned = t;
+    s->pending_root = -1;
     s->max_steps = lim->max_steps; /* enforced by solver_advance: CVODE takes one step per call there */
     int flag;
     if (!s->initialised) {
@@ -248,64 +254,122 @@ static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
     return 0;
 }
 
-int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *root, char *msg, size_t msg_len)
+/* The solved states at t within CVODE's last internal step (its
+ * interpolating polynomial), into y. */
+static int interpolate(Solver *s, double t, double *y)
+{
+    if (CVodeGetDky(s->cvode, t, 0, s->ydky) != CV_SUCCESS) return -1;
+    const double *yv = N_VGetArrayPointer(s->ydky);
+    for (int i = 0; i < s->problem.n_solved; ++i) y[i] = yv[i];
+    return 0;
+}
+
+int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t_reached, int *root, char *msg,
+                   size_t msg_len)
 {
     const int n = s->problem.n_solved, nq = s->problem.n_quad;
     s->message[0] = '\0';
     *root = -1;
-    int flag = CVodeSetStopTime(s->cvode, t_end);
-    if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetStopTime", flag);
     double q[SOLVER_MAX_STATES];
     for (int i = 0; i < nq; ++i) q[i] = y[n + i];
-    /* one internal step at a time, to integrate the quadratures over each;
-     * the stop time makes the last one land on t_end exactly */
-    sunrealtype t_ret = s->t_solver;
-    double t_prev = s->t_solver;
-    long steps = 0;
-    do {
-        if (++steps > s->max_steps) {
-            snprintf(msg, msg_len,
-                     "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped at t = %s s",
-                     s->max_steps, TXT_NUM((double)t_ret));
-            return -1;
-        }
-        flag = CVode(s->cvode, t_end, s->y, &t_ret, CV_ONE_STEP);
-        if (flag < 0) break;
-        if (!((double)t_ret > t_prev)) {
-            /* a step that does not move the time (t + h == t) would be
-             * repeated until max_steps: end the advance at once instead */
-            sunrealtype h_last = 0.0;
-            CVodeGetLastStep(s->cvode, &h_last);
-            snprintf(msg, msg_len,
-                     "the solver made no progress at t = %s s: its internal step h = %s s no longer advances the "
-                     "time (t + h == t)",
-                     TXT_NUM(t_prev), TXT_NUM((double)h_last));
-            return -1;
-        }
-        if (integrate_quadratures(s, t_prev, (double)t_ret, q) != 0) {
-            snprintf(msg, msg_len, "the solver's interpolation failed at t = %s s", TXT_NUM((double)t_ret));
-            return -1;
-        }
-        t_prev = (double)t_ret;
-        if (flag == CV_ROOT_RETURN) {
-            int found[SOLVER_MAX_ROOTS] = {0};
-            CVodeGetRootInfo(s->cvode, found);
-            for (int i = 0; i < s->problem.n_roots && *root < 0; ++i)
-                if (found[i] != 0) *root = i;
-            break;
-        }
-    } while (t_ret < t_end);
-    if (flag < 0) {
-        snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", TXT_NUM((double)t_ret), flag,
-                 s->message[0] ? s->message : "no message");
-        return -1;
+    /* the quadratures stand at t_out; the advance ends at t_end, or at a
+     * root that CVODE found past an earlier t_end */
+    double t_prev = s->t_out, t_stop = t_end;
+    if (s->pending_root >= 0 && s->t_pending_root <= t_end) {
+        t_stop = s->t_pending_root;
+        *root = s->pending_root;
+        s->pending_root = -1;
     }
-    s->t_solver = (double)t_ret;
-    *t_reached = (double)t_ret;
-    const double *yv = N_VGetArrayPointer(s->y);
-    for (int i = 0; i < n; ++i) y[i] = yv[i];
+    int landed = 0; /* the last internal step ended at t_stop itself */
+    if (s->t_solver < t_stop) {
+        /* the rest of CVODE's last step first, on its polynomial, unless a
+         * root returned inside that step leaves CVODE more of it to search */
+        if (s->t_returned >= s->t_solver && s->t_solver > t_prev) {
+            if (integrate_quadratures(s, t_prev, s->t_solver, q) != 0) goto interpolation_failed;
+            t_prev = s->t_solver;
+        }
+        int flag = CVodeSetStopTime(s->cvode, fmax(horizon, t_end));
+        if (flag != CV_SUCCESS) return fail(msg, msg_len, "CVodeSetStopTime", flag);
+        /* one internal step at a time, to integrate the quadratures over
+         * each: CVODE may step past t_end up to the horizon (where the
+         * caller knows the inputs' trajectory holds), and with horizon <=
+         * t_end the stop time makes the last step land on t_end exactly */
+        long steps = 0;
+        do {
+            if (++steps > s->max_steps) {
+                snprintf(msg, msg_len,
+                         "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped at t "
+                         "= %s s",
+                         s->max_steps, TXT_NUM(s->t_returned));
+                return -1;
+            }
+            sunrealtype t_ret = s->t_returned;
+            flag = CVode(s->cvode, t_end, s->y, &t_ret, CV_ONE_STEP);
+            if (flag < 0) {
+                snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", TXT_NUM((double)t_ret), flag,
+                         s->message[0] ? s->message : "no message");
+                return -1;
+            }
+            if (!((double)t_ret > s->t_returned)) {
+                /* a step that does not move the time (t + h == t) would be
+                 * repeated until max_steps: end the advance at once instead */
+                sunrealtype h_last = 0.0;
+                CVodeGetLastStep(s->cvode, &h_last);
+                snprintf(msg, msg_len,
+                         "the solver made no progress at t = %s s: its internal step h = %s s no longer advances the "
+                         "time (t + h == t)",
+                         TXT_NUM(s->t_returned), TXT_NUM((double)h_last));
+                return -1;
+            }
+            sunrealtype t_cv = t_ret;
+            CVodeGetCurrentTime(s->cvode, &t_cv);
+            s->t_returned = (double)t_ret;
+            s->t_solver = fmax((double)t_cv, (double)t_ret);
+            if (flag == CV_ROOT_RETURN) {
+                int found[SOLVER_MAX_ROOTS] = {0};
+                CVodeGetRootInfo(s->cvode, found);
+                int first = -1;
+                for (int i = 0; i < s->problem.n_roots && first < 0; ++i)
+                    if (found[i] != 0) first = i;
+                if ((double)t_ret <= t_end) {
+                    t_stop = (double)t_ret;
+                    *root = first;
+                } else { /* past t_end: reported by the advance that reaches it */
+                    s->pending_root = first;
+                    s->t_pending_root = (double)t_ret;
+                }
+            }
+            const double upto = fmin((double)t_ret, t_stop);
+            if (upto > t_prev && integrate_quadratures(s, t_prev, upto, q) != 0) goto interpolation_failed;
+            t_prev = fmax(t_prev, upto);
+            landed = flag != CV_ROOT_RETURN && (double)t_ret == t_stop && s->t_solver == t_stop;
+        } while (t_prev < t_stop && flag != CV_ROOT_RETURN);
+    } else if (t_stop > t_prev) {
+        /* CVODE has already stepped past: the quadratures on its polynomial */
+        if (integrate_quadratures(s, t_prev, t_stop, q) != 0) goto interpolation_failed;
+    }
+    if (landed) {
+        const double *yv = N_VGetArrayPointer(s->y); /* CVODE's own state there */
+        for (int i = 0; i < n; ++i) y[i] = yv[i];
+    } else if (interpolate(s, t_stop, y) != 0) {
+        goto interpolation_failed;
+    }
+    s->t_out = t_stop;
+    *t_reached = t_stop;
     for (int i = 0; i < nq; ++i) y[n + i] = q[i];
     return 0;
+interpolation_failed:
+    snprintf(msg, msg_len, "the solver's interpolation failed at t = %s s", TXT_NUM(t_prev));
+    return -1;
+}
+
+double solver_time(const Solver *s) { return s->t_solver; }
+
+double solver_next_step(const Solver *s)
+{
+    sunrealtype h = 0.0;
+    if (CVodeGetCurrentStep(s->cvode, &h) != CV_SUCCESS) return 0.0;
+    return fabs((double)h);
 }
 
 void solver_set_step_budget(Solver *s, long max_steps) { s->max_steps = max_steps; }

@@ -801,6 +801,30 @@ static int continue_last_step(const DynState *s, double clock_start)
  * always, the early returns when allowed. */
 static int watches_roots(const Instance *c) { return c->early_return_allowed || MODEL_NEVENT_ROOTS > 0; }
 
+/* How far past the step's end the solver may integrate on this step's
+ * trajectory, so that a step ending inside one of its internal steps costs
+ * an interpolation instead of a stop and restart of the step there.  The
+ * trajectory's continuation past clock_end is what the next step's inputs
+ * are tested against (continue_last_step): a step that continues it
+ * finds the solver's history valid, and one that does not restarts at its
+ * start from the interpolated state, so nothing computed past the end on
+ * a trajectory that the next step contradicts is ever used.  The horizon
+ * reaches ten of CVODE's next internal steps (its largest growth per step)
+ * and at least one more step of the same length, where the trajectory stays
+ * inside the model's domain; otherwise the step ends exactly at
+ * clock_end.  Not limited by stopTime: the results must not depend on
+ * whether a master declares one (nothing past it is ever reported).  Only
+ * asked when the solver has to step. */
+static double lookahead_horizon(Instance *c, const ModelTrajectory *tr, double clock_start, double clock_end)
+{
+    if (solver_time(c->solver) >= clock_end) return clock_end; /* no internal step needed */
+    const double horizon = clock_end + fmax(clock_end - clock_start, 10.0 * solver_next_step(c->solver));
+    char msg[8];
+    if (!(horizon > clock_end) || model_check_interval(&c->model, tr, clock_end, horizon, msg, sizeof msg) != 0)
+        return clock_end;
+    return horizon;
+}
+
 /* (Re)starts the solver at t from y, referring to ref. */
 static InstStatus restart_solver(Instance *c, const char *fn, double t, const double *y, const ModelReference *ref,
                                  const SolverLimits *lim)
@@ -902,7 +926,8 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         t_reached = clock_end;
         root = -1;
         solver_set_step_budget(c->solver, budget);
-        if (solver_advance(c->solver, clock_end, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
+        const double horizon = lookahead_horizon(c, &tr, clock_start, clock_end);
+        if (solver_advance(c->solver, clock_end, horizon, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
             /* the FMU stays exactly at the start of the failed step */
             s->restart_pending = 1;
             s->mode = MODE_STEP_FAILED;

@@ -61,12 +61,24 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
 /* The internal steps the next advances may take, each (the caller's budget
  * of one communication step; solver_restart sets it to lim->max_steps). */
 void solver_set_step_budget(Solver *s, long max_steps);
-/* Integrates from where the solver is to exactly t_end (never beyond): y
- * holds the state there on entry (its quadratures are carried on from it)
- * and receives the state at the end.  Stops earlier, at *t_reached, when a
- * watched root function crosses zero (*root set to its index).  Returns 0,
- * or -1 with msg (the solver's own reason); on failure y is not to be used. */
-int solver_advance(Solver *s, double t_end, double *y, double *t_reached, int *root, char *msg, size_t msg_len);
+/* Integrates from where the state was handed out last to exactly t_end:
+ * y holds the state there on entry (its quadratures are carried on from
+ * it) and receives the state at t_end.  With horizon > t_end CVODE may step
+ * past t_end, as far as the horizon, and the state at t_end is interpolated
+ * on its polynomial (the next advance then often needs no step at all): the
+ * caller's promise that the problem's inputs hold up to the horizon, and
+ * its duty to restart if they do not continue past t_end.  With horizon <=
+ * t_end the last internal step lands on t_end.  Stops earlier, at
+ * *t_reached, where a watched root function crosses zero (*root set to its
+ * index; a root found past t_end is reported by the advance that reaches
+ * it).  Returns 0, or -1 with msg (the solver's own reason); on failure y is
+ * not to be used. */
+int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t_reached, int *root, char *msg,
+                   size_t msg_len);
+/* Where CVODE's integration stands (past the last t_end when it stepped
+ * beyond), and the size of its next internal step (0 before the first). */
+double solver_time(const Solver *s);
+double solver_next_step(const Solver *s);
 /* What CVODE itself reports of its integration since the last restart, read
  * back through its own getters: the last internal step and its order, and
  * the error-test and nonlinear convergence failures (how the tests show

@@ -74,7 +74,7 @@ int main(void)
         double largest = 0.0;
         for (int k = 1; k <= 50; ++k) {
             y[0] = 1.0, y[1] = 0.0;
-            CHECK(solver_advance(s, 1e-3 * k, y, &t, &root, msg, sizeof msg) == 0);
+            CHECK(solver_advance(s, 1e-3 * k, 1e-3 * k, y, &t, &root, msg, sizeof msg) == 0);
             largest = fmax(largest, solver_trace(s).last_h);
         }
         CHECK(largest <= 1e-3 * (1.0 + 1e-12) && largest > 0.5e-3);
@@ -90,7 +90,7 @@ int main(void)
         CHECK(start(s, &lim) == 0);
         int highest = 0;
         for (int k = 1; k <= 40; ++k) {
-            CHECK(solver_advance(s, 0.25 * k, y, &t, &root, msg, sizeof msg) == 0);
+            CHECK(solver_advance(s, 0.25 * k, 0.25 * k, y, &t, &root, msg, sizeof msg) == 0);
             highest = solver_trace(s).last_order > highest ? solver_trace(s).last_order : highest;
         }
         CHECK(highest == lim.max_order);
@@ -105,7 +105,7 @@ int main(void)
         SolverLimits lim = DEFAULTS;
         lim.max_err_test_fails = n;
         CHECK(start(s, &lim) == 0);
-        const int failed = solver_advance(s, 1.0, y, &t, &root, msg, sizeof msg) != 0;
+        const int failed = solver_advance(s, 1.0, 1.0, y, &t, &root, msg, sizeof msg) != 0;
         CHECK(failed == (n == 1));
         if (n == 1) CHECK(solver_trace(s).err_test_fails == 1 && strstr(msg, "error test failed") != NULL);
         else CHECK(solver_trace(s).err_test_fails >= 2);
@@ -120,10 +120,10 @@ int main(void)
         SolverLimits lim = DEFAULTS;
         lim.max_conv_fails = n;
         CHECK(start(s, &lim) == 0);
-        CHECK(solver_advance(s, 0.01, y, &t, &root, msg, sizeof msg) == 0);
+        CHECK(solver_advance(s, 0.01, 0.01, y, &t, &root, msg, sizeof msg) == 0);
         const long before = solver_trace(s).conv_fails;
         p.poisoned = 1;
-        CHECK(solver_advance(s, 1.0, y, &t, &root, msg, sizeof msg) != 0);
+        CHECK(solver_advance(s, 1.0, 1.0, y, &t, &root, msg, sizeof msg) != 0);
         CHECK(solver_trace(s).conv_fails - before == n);
         solver_free(s);
     }
@@ -134,8 +134,8 @@ int main(void)
         SolverLimits lim = DEFAULTS;
         lim.h_max = 1e-3, lim.max_steps = 40;
         CHECK(start(s, &lim) == 0);
-        CHECK(solver_advance(s, 0.019, y, &t, &root, msg, sizeof msg) == 0); /* about 30 steps */
-        CHECK(solver_advance(s, 0.1, y, &t, &root, msg, sizeof msg) != 0);  /* 81 at h_max */
+        CHECK(solver_advance(s, 0.019, 0.019, y, &t, &root, msg, sizeof msg) == 0); /* about 30 steps */
+        CHECK(solver_advance(s, 0.1, 0.1, y, &t, &root, msg, sizeof msg) != 0);  /* 81 at h_max */
         CHECK(strstr(msg, "solver.max_steps = 40") != NULL);
         solver_free(s);
     }
@@ -148,7 +148,7 @@ int main(void)
         const double y0[2] = {1.0, 0.0}, scale[2] = {1.0, 1.0};
         CHECK(solver_restart(s, 1e6, y0, scale, 1e-8, &lim, 0, msg, sizeof msg) == 0);
         const long calls = p.calls;
-        CHECK(solver_advance(s, 1e6 + 1.0, y, &t, &root, msg, sizeof msg) != 0);
+        CHECK(solver_advance(s, 1e6 + 1.0, 1e6 + 1.0, y, &t, &root, msg, sizeof msg) != 0);
         CHECK(strstr(msg, "no progress") != NULL);
         CHECK(p.calls - calls < 100);
         solver_free(s);
