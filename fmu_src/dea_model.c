@@ -1,5 +1,6 @@
 #include "dea_model.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +32,8 @@ void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, d
     *x_min = lo;
     *x_max = hi;
 }
+
+static void voltage_limit_prepare(DeaModel *m);
 
 int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
 {
@@ -79,6 +82,7 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         return -1;
     }
 
+    voltage_limit_prepare(m);
     dea_film_range(m, &m->film_x_min, &m->film_x_max);
     m->x_min = m->film_x_min;
     m->x_max = m->film_x_max;
@@ -268,16 +272,40 @@ int dea_position_check(const DeaModel *m, double x, const char *what, char *msg,
     return 0;
 }
 
+/* The voltage limit's coefficients (dea_voltage_limit), once per model:
+ * each of the three quantities grows as V_B^2 times a coefficient, the
+ * Maxwell stress's as x and the stored energy's as x^2, the power's not at
+ * all; their logarithms at x = 1 m, so that no product of parameters can
+ * overflow, and the limit's closed form A / sqrt(x), B, C / x when its
+ * factors are representable. */
+static void voltage_limit_prepare(DeaModel *m)
+{
+    VoltageLimit *v = &m->volt;
+    const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
+    /* eps y_p / z = eps y_p lambda_p x / (z' x'), eq. (1); C / 2 of eq. (2) */
+    const double ln_shape = log(m->geom.eps) + log(m->geom.lambda_p * m->geom.y_ref) + log(m->geom.lambda_p) -
+                            log(m->geom.z_ref) - log(m->geom.x_ref);
+    v->ln_maxwell = ln_shape;
+    v->ln_power = -log(fmin(m->circ.R_E, m->circ.R_L)); /* V^2/R_E from the source, V^2/R_L leaking */
+    v->ln_energy = ln_shape - log(2.0);
+    v->A = exp(0.5 * (ln_limit - v->ln_maxwell));
+    v->B = exp(0.5 * (ln_limit - v->ln_power));
+    v->C = exp(0.5 * (ln_limit - v->ln_energy));
+    v->closed_form = isfinite(v->A) && isfinite(v->B) && isfinite(v->C) && v->A > DBL_MIN && v->B > DBL_MIN &&
+                     v->C > DBL_MIN;
+}
+
 double dea_voltage_limit(const DeaModel *m, double x_max)
 {
-    /* each of the three grows as V_B^2 times a coefficient; all in logs */
-    const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
-    const double ln_y_p = log(m->geom.lambda_p * m->geom.y_ref);
-    const double ln_maxwell = log(m->geom.eps) + ln_y_p - log(film_thickness(&m->geom, x_max)); /* eps y_p / z */
-    const double ln_power = -log(fmin(m->circ.R_E, m->circ.R_L)); /* V^2/R_E from the source, V^2/R_L leaking */
-    const double ln_energy = log(0.5 * film_capacitance(&m->geom, x_max));
-    const double ln_coef = fmax(ln_maxwell, fmax(ln_power, ln_energy));
-    return exp(0.5 * (ln_limit - ln_coef));
+    const VoltageLimit *v = &m->volt;
+    /* V_B^2 coef(x) <= 2^1000 for each coefficient: the closed form where
+     * its factors are representable and x is within 2^+-500 (1/sqrt(x) and
+     * 1/x then are too), logarithms otherwise */
+    if (v->closed_form && x_max >= 0x1p-500 && x_max <= 0x1p500)
+        return fmin(fmin(v->A / sqrt(x_max), v->B), v->C / x_max);
+    const double ln_x = log(x_max);
+    const double ln_coef = fmax(v->ln_maxwell + ln_x, fmax(v->ln_power, v->ln_energy + 2.0 * ln_x));
+    return exp(0.5 * (log(DEA_MAGNITUDE_LIMIT) - ln_coef));
 }
 
 int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *where, char *msg, size_t msg_len)

@@ -68,11 +68,20 @@ enum {
 #define DEA_NODE 3
 #define DEA_NQUAD (DEA_NSTATES - DEA_NODE)
 
+/* The coefficients of the voltage limit (dea_voltage_limit), from the
+ * parameters: logarithms at x = 1 m and the closed form's factors. */
+typedef struct {
+    double ln_maxwell, ln_power, ln_energy;
+    double A, B, C;
+    int closed_form;
+} VoltageLimit;
+
 /* The subsystems' structs built from DeaParams, plus derived constants. */
 typedef struct {
     FilmGeometry geom;
     FilmCircuit circ;
     OgdenParams ogden;
+    OgdenPrestretched ogden_film; /* the law at the film's prestretch */
     PronyParams prony;
     FrameParams frame;
     FrameReference frame_ref; /* undeflected joint angles, from frame */
@@ -85,6 +94,7 @@ typedef struct {
      * is on) and the film's finite range (see dea_film_range) */
     double x_min, x_max;
     double film_x_min, film_x_max;
+    VoltageLimit volt;
 } DeaModel;
 
 /* The largest magnitude a physical quantity of the model may take.  DBL_MAX
