@@ -237,6 +237,9 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
 
 int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len)
 {
+    /* [x_min, x_max] is the frame's usable reach within the film's range,
+     * inside (0, inf): one comparison each way for a position that holds */
+    if (x >= m->x_min && x <= m->x_max && x > 0.0) return 0;
     if (!(isfinite(x) && x > 0.0)) {
         snprintf(msg, msg_len, "%s = %s m is out of range: allowed range is (0, inf)", what, TXT_NUM(x));
         return -1;
