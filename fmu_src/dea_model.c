@@ -59,6 +59,7 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
                              VACUUM_PERMITTIVITY * p->film.eps_r};
     m->circ = (FilmCircuit){p->elec.R_E, p->elec.R_L};
     m->ogden = (OgdenParams){{p->ogden.mu1, p->ogden.mu2}, {p->ogden.alpha1, p->ogden.alpha2}};
+    m->ogden_film = ogden_prestretch(&m->ogden, p->film.lambda_p);
     m->prony = (PronyParams){{p->prony.c1, p->prony.c2}, {p->prony.nu1, p->prony.nu2}};
     m->frame = (FrameParams){p->frame.r_c, p->frame.r_r, p->frame.r_s0,
                              {p->frame.K1, p->frame.K2, p->frame.K3}};
@@ -324,7 +325,7 @@ int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *w
 
 static double elastic_stress(const DeaModel *m, double x)
 {
-    return ogden_stress(&m->ogden, film_stretch(&m->geom, x), m->geom.lambda_p);
+    return ogden_stress_at(&m->ogden_film, film_stretch(&m->geom, x));
 }
 
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES])
@@ -560,7 +561,7 @@ void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA
     Jin[ST_U][IN_V] = -k * p->V_ref * e.dC;
     /* dh_i/dt = -nu_i (c_i sigma_e(x) + h_i) (eqs. 21-22) */
     const double lambda = film_stretch(&m->geom, p->x);
-    const double dse_dx = ogden_stiffness(&m->ogden, lambda, m->geom.lambda_p) / m->geom.x_ref;
+    const double dse_dx = ogden_stiffness_at(&m->ogden_film, lambda) / m->geom.x_ref;
     for (int b = 0; b < PRONY_TERMS; ++b) {
         J[ST_H1 + b][ST_H1 + b] = -m->prony.nu[b];
         Jin[ST_H1 + b][IN_X] = -m->prony.nu[b] * m->prony.c[b] * dse_dx;
@@ -608,7 +609,7 @@ void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[D
     const double lambda = film_stretch(&m->geom, p->x);
     const double sigma = qlv_stress(elastic_stress(m, p->x), &y[ST_H1]);
     const double area = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, 1.0);
-    const double K_e = ogden_stiffness(&m->ogden, lambda, m->geom.lambda_p);
+    const double K_e = ogden_stiffness_at(&m->ogden_film, lambda);
     dx->sigma_ve = K_e / m->geom.x_ref;
     dx->F_ve = area * (K_e - sigma / lambda) / m->geom.x_ref;
     for (int b = 0; b < PRONY_TERMS; ++b) {

@@ -1,5 +1,6 @@
 #include "film_qlv.h"
 
+#include <float.h>
 #include <math.h>
 
 double ogden_stress(const OgdenParams *p, double lambda, double lambda_p)
@@ -23,6 +24,46 @@ double ogden_stiffness(const OgdenParams *p, double lambda, double lambda_p)
         k_e += p->mu[k] * a * (pow(lambda, a - 1.0) + pow(lambda_p, -a) * pow(lambda, -a - 1.0));
     }
     return k_e;
+}
+
+OgdenPrestretched ogden_prestretch(const OgdenParams *p, double lambda_p)
+{
+    OgdenPrestretched o = {*p, lambda_p, {0.0}};
+    for (int k = 0; k < OGDEN_TERMS; ++k) o.compression[k] = pow(lambda_p, -p->alpha[k]);
+    return o;
+}
+
+/* lambda^alpha_k, and whether its reciprocal is representable: then
+ * (lambda lambda_p)^-alpha_k = lambda_p^-alpha_k / lambda^alpha_k, one
+ * exponential for both powers of the term. */
+static int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_TERMS])
+{
+    int ok = 1;
+    for (int k = 0; k < OGDEN_TERMS; ++k) {
+        power[k] = exp(o->law.alpha[k] * ln_l);
+        ok &= power[k] >= DBL_MIN && power[k] <= DBL_MAX && o->compression[k] <= DBL_MAX;
+    }
+    return ok;
+}
+
+double ogden_stress_at(const OgdenPrestretched *o, double lambda)
+{
+    double power[OGDEN_TERMS];
+    if (!ogden_powers(o, log(lambda), power)) return ogden_stress(&o->law, lambda, o->lambda_p);
+    double s = 0.0;
+    for (int k = 0; k < OGDEN_TERMS; ++k) s += o->law.mu[k] * (power[k] - o->compression[k] / power[k]);
+    return s;
+}
+
+double ogden_stiffness_at(const OgdenPrestretched *o, double lambda)
+{
+    double power[OGDEN_TERMS];
+    if (!ogden_powers(o, log(lambda), power)) return ogden_stiffness(&o->law, lambda, o->lambda_p);
+    /* d/dlambda [lambda^a - lambda_p^-a lambda^-a] = a (lambda^a + lambda_p^-a lambda^-a) / lambda */
+    double k_e = 0.0;
+    for (int k = 0; k < OGDEN_TERMS; ++k)
+        k_e += o->law.mu[k] * o->law.alpha[k] * (power[k] + o->compression[k] / power[k]);
+    return k_e / lambda;
 }
 
 double prony_c0(const PronyParams *p)

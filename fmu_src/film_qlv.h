@@ -23,6 +23,21 @@ typedef struct {
     double nu[PRONY_TERMS]; /* 1/s */
 } PronyParams;
 
+/* The Ogden law at a fixed width prestretch lambda_p: the powers
+ * lambda_p^-alpha_k, computed once, so that eq. (13) at a stretch costs one
+ * logarithm and one exponential per term. */
+typedef struct {
+    OgdenParams law;
+    double lambda_p;
+    double compression[OGDEN_TERMS]; /* lambda_p^-alpha_k */
+} OgdenPrestretched;
+
+OgdenPrestretched ogden_prestretch(const OgdenParams *p, double lambda_p);
+/* eqs. (13) and (17) at the prestretch: the same values as ogden_stress and
+ * ogden_stiffness up to rounding. */
+double ogden_stress_at(const OgdenPrestretched *o, double lambda);
+double ogden_stiffness_at(const OgdenPrestretched *o, double lambda);
+
 /* Elastic (instantaneous) Cauchy stress in x under pure shear, eq. (13). */
 double ogden_stress(const OgdenParams *p, double lambda, double lambda_p);
 /* K_e = d sigma_e / d lambda (eq. 17). */
