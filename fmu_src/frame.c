@@ -38,7 +38,9 @@ FrameKinematics frame_kinematics(const FrameParams *p, double r_s)
     if (cc > 1.0) cc = 1.0; /* rounding at the reach limits only */
     if (cc < -1.0) cc = -1.0;
     k.theta_c = acos(cc);
-    const double sc = sin(k.theta_c);
+    /* theta_c in [0, pi]: its sine is the non-negative root, no sin(acos()) */
+    const double sc = sqrt((1.0 - cc) * (1.0 + cc));
+    k.sin_c = sc, k.cos_c = cc;
     k.theta_r = asin(-p->r_c * sc / p->r_r);
     /* eq. (29): xi = r_r cos(theta_r) > 0 */
     const double xi = sqrt(p->r_r * p->r_r - p->r_c * p->r_c * sc * sc);
@@ -106,7 +108,7 @@ double frame_spring_force(const FrameParams *p, double r_s)
 double frame_stiffness(const FrameParams *p, const FrameState *st)
 {
     const FrameKinematics *k = &st->k;
-    const double sc = sin(k->theta_c), cc = cos(k->theta_c);
+    const double sc = k->sin_c, cc = k->cos_c;
     const double xi = sqrt(p->r_r * p->r_r - p->r_c * p->r_c * sc * sc);
     const double r2 = p->r_c * p->r_c;
     /* d/dr_s of S_c, C_c and xi along the linkage (d theta_c / dr_s = beta_c) */

@@ -18,6 +18,7 @@ typedef struct {
 typedef struct {
     double theta_c; /* crank angle, in (0, pi) */
     double theta_r; /* rod angle, -asin(r_c sin(theta_c) / r_r) */
+    double sin_c, cos_c; /* of theta_c, kept for the stiffness */
     double beta_c;  /* d theta_c / d r_s, eq. (29) */
     double beta_r;  /* d theta_r / d r_s, eq. (29) */
 } FrameKinematics;
