@@ -7,6 +7,7 @@
  * while the implicit solve stays as small as the solved block. */
 #include "solver.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,12 +27,22 @@
 #error "the CVODE driver is written for SUNDIALS 6 and 7"
 #endif
 
+/* The interpolating polynomial of CVODE's last internal step (BDF orders
+ * up to 5): y(t) = sum_k coef[k] (t - t_end)^k on [t_lo, t_hi]. */
+#define SOLVER_MAX_ORDER 5
+typedef struct {
+    double coef[SOLVER_MAX_ORDER + 1][SOLVER_MAX_STATES];
+    double t_end, t_lo, t_hi;
+    int order, valid;
+} Polynomial;
+
 struct Solver {
     SolverProblem problem;
     SUNContext ctx;
     void *cvode;
     N_Vector y, abstol; /* the solved states */
-    N_Vector ydky;      /* scratch for the interpolated states */
+    N_Vector ydky;      /* scratch for CVODE's derivatives */
+    Polynomial poly;    /* over CVODE's last internal step */
     SUNMatrix A;
     SUNLinearSolver LS;
     double t_solver; /* where CVODE's last internal step ended (it may lie past t_out) */
@@ -187,6 +198,7 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
         av[i] = rtol * scale[i];
     }
     s->t_solver = s->t_out = s->t_returned = t;
+    s->poly.valid = 0;
     s->pending_root = -1;
     s->max_steps = lim->max_steps; /* enforced by solver_advance: CVODE takes one step per call there */
     int flag;
@@ -239,6 +251,50 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
 static const double GL_X[GL_POINTS] = {-0.5773502691896258, 0.5773502691896258};
 static const double GL_W[GL_POINTS] = {1.0, 1.0};
 
+/* CVODE's interpolating polynomial over its last internal step, in
+ * Taylor form about the step's end: read once per internal step through
+ * CVodeGetDky (its derivatives at tn), then evaluated here by Horner's rule
+ * for every point inside the step (the interpolated state at each t_end and
+ * the quadrature nodes), instead of one CVodeGetDky per point. */
+static int capture_polynomial(Solver *s)
+{
+    Polynomial *p = &s->poly;
+    sunrealtype tn = 0.0, hu = 0.0;
+    int q = 0;
+    if (CVodeGetCurrentTime(s->cvode, &tn) != CV_SUCCESS || CVodeGetLastStep(s->cvode, &hu) != CV_SUCCESS ||
+        CVodeGetLastOrder(s->cvode, &q) != CV_SUCCESS || q < 0 || q > SOLVER_MAX_ORDER)
+        return -1;
+    double inverse_factorial = 1.0;
+    for (int k = 0; k <= q; ++k) {
+        if (k > 0) inverse_factorial /= (double)k;
+        if (CVodeGetDky(s->cvode, tn, k, s->ydky) != CV_SUCCESS) return -1;
+        const double *d = N_VGetArrayPointer(s->ydky);
+        for (int i = 0; i < s->problem.n_solved; ++i) p->coef[k][i] = d[i] * inverse_factorial;
+    }
+    p->order = q;
+    p->t_end = (double)tn;
+    /* CVodeGetDky's own slack at the ends of the step */
+    const double fuzz = 100.0 * DBL_EPSILON * (fabs((double)tn) + fabs((double)hu));
+    p->t_lo = (double)tn - fabs((double)hu) - fuzz;
+    p->t_hi = (double)tn + fuzz;
+    p->valid = 1;
+    return 0;
+}
+
+/* The solved states at t within the last internal step, into y. */
+static int interpolate(const Solver *s, double t, double *y)
+{
+    const Polynomial *p = &s->poly;
+    if (!p->valid || !(t >= p->t_lo && t <= p->t_hi)) return -1;
+    const double dt = t - p->t_end;
+    for (int i = 0; i < s->problem.n_solved; ++i) {
+        double v = p->coef[p->order][i];
+        for (int k = p->order - 1; k >= 0; --k) v = v * dt + p->coef[k][i];
+        y[i] = v;
+    }
+    return 0;
+}
+
 /* Adds the quadratures gained over [t0, t1], within CVODE's last internal step. */
 static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
 {
@@ -246,21 +302,11 @@ static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
     const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
     for (int k = 0; k < GL_POINTS; ++k) {
         const double t = mid + half * GL_X[k];
-        if (CVodeGetDky(s->cvode, t, 0, s->ydky) != CV_SUCCESS) return -1;
-        double r[SOLVER_MAX_STATES];
-        s->problem.quad_rates(t, N_VGetArrayPointer(s->ydky), r, s->problem.user);
+        double y[SOLVER_MAX_STATES], r[SOLVER_MAX_STATES];
+        if (interpolate(s, t, y) != 0) return -1;
+        s->problem.quad_rates(t, y, r, s->problem.user);
         for (int i = 0; i < s->problem.n_quad; ++i) q[i] += half * GL_W[k] * r[i];
     }
-    return 0;
-}
-
-/* The solved states at t within CVODE's last internal step (its
- * interpolating polynomial), into y. */
-static int interpolate(Solver *s, double t, double *y)
-{
-    if (CVodeGetDky(s->cvode, t, 0, s->ydky) != CV_SUCCESS) return -1;
-    const double *yv = N_VGetArrayPointer(s->ydky);
-    for (int i = 0; i < s->problem.n_solved; ++i) y[i] = yv[i];
     return 0;
 }
 
@@ -324,7 +370,9 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
             sunrealtype t_cv = t_ret;
             CVodeGetCurrentTime(s->cvode, &t_cv);
             s->t_returned = (double)t_ret;
+            const double t_was = s->t_solver;
             s->t_solver = fmax((double)t_cv, (double)t_ret);
+            if (s->t_solver != t_was && capture_polynomial(s) != 0) goto interpolation_failed;
             if (flag == CV_ROOT_RETURN) {
                 int found[SOLVER_MAX_ROOTS] = {0};
                 CVodeGetRootInfo(s->cvode, found);
