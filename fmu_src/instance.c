@@ -388,10 +388,24 @@ static void initial_state(const Model *m, int kind, const ModelInputs *in, doubl
     }
 }
 
+/* Every field of ModelOutputs is a Real output of the model, so that the
+ * finite check can scan the struct without the table. */
+#define COUNT_REAL_OUTPUT(vr, name, type, caus, ...) \
+    +(VAR_TYPE_##type == VT_REAL && VAR_CAUS_##caus == VC_OUTPUT ? 1 : 0)
+_Static_assert(sizeof(ModelOutputs) == sizeof(double) * (0 MODEL_VARIABLES(COUNT_REAL_OUTPUT)),
+               "ModelOutputs must hold the model's Real outputs and nothing else");
+
 /* Every Real output finite, or -1 with a message that names the first one
- * that is not and where. */
+ * that is not and where.  x * 0 is 0 for a finite x and NaN otherwise: one
+ * multiply-add per output decides, the table is walked only to word the
+ * message. */
 static int outputs_finite(const ModelOutputs *o, const ModelInputs *at, char *msg, size_t len)
 {
+    double values[sizeof(ModelOutputs) / sizeof(double)];
+    memcpy(values, o, sizeof values);
+    double zero_if_finite = 0.0;
+    for (size_t i = 0; i < sizeof values / sizeof values[0]; ++i) zero_if_finite += values[i] * 0.0;
+    if (zero_if_finite == 0.0) return 0;
     for (size_t i = 0; i < NVARS; ++i) {
         const VarInfo *v = &VAR_TABLE[i];
         if (v->causality != VC_OUTPUT || v->group != VG_MODEL || v->type != VT_REAL) continue;
