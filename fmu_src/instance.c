@@ -429,9 +429,10 @@ static int outputs_finite(const ModelOutputs *o, const ModelInputs *at, char *ms
 /* The outputs of state s (its mode, inputs, state and trajectory), with the
  * model already built; before initialisation they show the initial state at
  * the inputs.  Returns 0, or -1 with msg (inputs outside the domain, or an
- * output that would not be finite). */
-static int compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, SolverCounters *counters, char *msg,
-                           size_t len)
+ * output that would not be finite).  inputs_checked: the caller has checked
+ * the inputs at the point already (a step checks its whole interval). */
+static int compute_outputs_checked(Instance *c, const DynState *s, ModelOutputs *out, SolverCounters *counters,
+                                   int inputs_checked, char *msg, size_t len)
 {
     double t;
     const ModelTrajectory tr = output_trajectory(s, &t);
@@ -439,7 +440,7 @@ static int compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, So
      * platform), the velocity as set (it only has to be finite) */
     ModelInputs at = model_inputs_at(&tr, t);
     model_inputs_as_set(&at, &s->inputs);
-    if (model_check_inputs(&c->model, &at, msg, len) != 0) return -1;
+    if (!inputs_checked && model_check_inputs(&c->model, &at, msg, len) != 0) return -1;
     double y0[MODEL_NSTATES];
     const double *y = s->y;
     ModelReference ref = s->ref;
@@ -459,6 +460,12 @@ static int compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, So
         *counters = (SolverCounters){(int)st.steps, (int)st.rhs_evals, (int)st.jac_evals, (int)st.restarts};
     }
     return 0;
+}
+
+static int compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, SolverCounters *counters, char *msg,
+                           size_t len)
+{
+    return compute_outputs_checked(c, s, out, counters, 0, msg, len);
 }
 
 /* Brings the outputs up to date.  Returns INST_OK, or INST_ERROR (bad
@@ -1001,7 +1008,8 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         if (!isfinite(y[i]) && bad < 0) bad = i;
     if (bad >= 0) {
         snprintf(c->msg, sizeof c->msg, "the solver state %d = %g is not finite at the step's end", bad, y[bad]);
-    } else if (compute_outputs(c, &next, &next.outputs, &next.counters, c->msg, sizeof c->msg) == 0) {
+    } else if (compute_outputs_checked(c, &next, &next.outputs, &next.counters, 1, c->msg, sizeof c->msg) == 0) {
+        /* (the inputs at the end were checked with the step's interval) */
         next.outputs_dirty = 0;
         next.stale_warned = 0;
         *s = next;
