@@ -56,9 +56,12 @@ struct Solver {
     int roots_on;    /* the root functions are watched */
     long restarts;
     SolverStats base;  /* counters accumulated before the last CVodeReInit */
+    SolverStats cvode_stats; /* CVODE's own since then, as of its last call */
     int stats_cleared; /* counting starts again at the next restart */
     char message[512]; /* the last message CVODE reported */
 };
+
+static void refresh_stats(Solver *s);
 
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
@@ -217,6 +220,7 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
         s->base = (SolverStats){st.steps, st.rhs_evals, st.jac_evals, 0};
         if (s->stats_cleared) s->base = (SolverStats){0, 0, 0, 0};
         if ((flag = CVodeReInit(s->cvode, t, s->y)) != CV_SUCCESS) return fail(msg, msg_len, "CVodeReInit", flag);
+        s->cvode_stats = (SolverStats){0, 0, 0, 0};
     }
     s->stats_cleared = 0;
     s->restarts++;
@@ -351,6 +355,7 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
             }
             sunrealtype t_ret = s->t_returned;
             flag = CVode(s->cvode, t_end, s->y, &t_ret, CV_ONE_STEP);
+            refresh_stats(s);
             if (flag < 0) {
                 snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", TXT_NUM((double)t_ret), flag,
                          s->message[0] ? s->message : "no message");
@@ -441,15 +446,23 @@ void solver_clear_stats(Solver *s)
     s->base = (SolverStats){0, 0, 0, 0};
 }
 
+/* CVODE's counters, read back after the advances that called it (a step
+ * ending inside an internal step made earlier costs nothing here). */
+static void refresh_stats(Solver *s)
+{
+    SolverStats st = {0, 0, 0, 0};
+    CVodeGetNumSteps(s->cvode, &st.steps);
+    CVodeGetNumRhsEvals(s->cvode, &st.rhs_evals);
+    CVodeGetNumJacEvals(s->cvode, &st.jac_evals);
+    s->cvode_stats = st;
+}
+
 SolverStats solver_stats(const Solver *s)
 {
     if (s->stats_cleared) return (SolverStats){0, 0, 0, 0};
     SolverStats st = {0, 0, 0, s->restarts};
-    if (s->initialised) {
-        CVodeGetNumSteps(s->cvode, &st.steps);
-        CVodeGetNumRhsEvals(s->cvode, &st.rhs_evals);
-        CVodeGetNumJacEvals(s->cvode, &st.jac_evals);
-    }
+    if (s->initialised) st = (SolverStats){s->cvode_stats.steps, s->cvode_stats.rhs_evals, s->cvode_stats.jac_evals,
+                                           s->restarts};
     st.steps += s->base.steps;
     st.rhs_evals += s->base.rhs_evals;
     st.jac_evals += s->base.jac_evals;
