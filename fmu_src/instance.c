@@ -543,7 +543,20 @@ InstStatus inst_reset(Instance *c)
 
 /* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's
  * magnitude (at least 1 s). */
-static double clock_resolution(double t) { return ldexp(1.0, ilogb(fmax(fabs(t), 1.0)) - 40); }
+static double clock_resolution(double t)
+{
+    /* 2^(e - 40) from the exponent field of max(|t|, 1) itself (this runs
+     * several times per step; ldexp and ilogb are library calls) */
+    const double m = fabs(t) > 1.0 ? fabs(t) : 1.0;
+    uint64_t bits;
+    memcpy(&bits, &m, sizeof bits);
+    const uint64_t biased = (bits >> 52) & 0x7ff;
+    if (biased == 0x7ff) return ldexp(1.0, ilogb(m) - 40); /* not finite: as the library says */
+    bits = (biased - 40) << 52;
+    double q;
+    memcpy(&q, &bits, sizeof q);
+    return q;
+}
 
 /* ---- getters and setters ----------------------------------------------------------- */
 
