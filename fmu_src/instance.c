@@ -758,7 +758,10 @@ static void me_settle_inputs(DynState *s)
 InstStatus inst_set_real(Instance *c, const char *fn, const unsigned vr[], size_t n, const double value[])
 {
     const ModelTrajectory before = c->s.traj;
-    /* all or nothing: check every entry before storing any */
+    /* all or nothing: check every entry before storing any; the entries
+     * found are kept for the store (a master sets a few inputs per step) */
+    enum { KEPT = 16 };
+    const VarInfo *found[KEPT];
     for (size_t i = 0; i < n; ++i) {
         const VarInfo *v = lookup(c, fn, vr[i], VT_REAL);
         if (!v || !settable(c, fn, v)) return INST_ERROR;
@@ -766,10 +769,11 @@ InstStatus inst_set_real(Instance *c, const char *fn, const unsigned vr[], size_
             LOG_ERR(c, "%s: parameter refused: %s", fn, c->msg);
             return INST_ERROR;
         }
+        if (i < KEPT) found[i] = v;
     }
     InstStatus status = INST_OK;
     for (size_t i = 0; i < n; ++i) {
-        const VarInfo *v = find_var(vr[i]);
+        const VarInfo *v = i < KEPT ? found[i] : find_var(vr[i]);
         store(c, v, value[i]);
         if (v->causality == VC_INPUT && !isfinite(value[i])) {
             LOG_WARN(c, "%s: input %s = %g is not finite: a step will refuse it", fn, v->name, value[i]);
