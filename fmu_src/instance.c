@@ -17,6 +17,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+
+
+
+
 #include "model_api.h"
 #include "solver.h"
 #include "text.h"
@@ -863,6 +867,17 @@ static double lookahead_horizon(Instance *c, const ModelTrajectory *tr, double c
     return horizon;
 }
 
+/* CVODE's relative tolerance in Co-Simulation: a tenth of the FMU's.  A
+ * step that ends inside an internal step no longer caps CVODE's steps at
+ * the communication step, and with its longer steps the global error per
+ * unit of local tolerance grows: measured against tolerance-1e-12 runs on
+ * the work cycle and the ramp-hold tests, a tenth keeps the worst output at
+ * least as close as stopping at every t+h did (README, Performance), for
+ * 2 % more instructions per 1 ms step.
+ * Not below 1e-12 unless the FMU's own tolerance is: at 1e-13 CVODE's first
+ * step after a kink can fall below the resolution of the time. */
+static double solver_tolerance(double rtol) { return fmin(rtol, fmax(0.1 * rtol, 1e-12)); }
+
 /* (Re)starts the solver at t from y, referring to ref. */
 static InstStatus restart_solver(Instance *c, const char *fn, double t, const double *y, const ModelReference *ref,
                                  const SolverLimits *lim)
@@ -871,7 +886,8 @@ static InstStatus restart_solver(Instance *c, const char *fn, double t, const do
     const ModelInputs at = model_inputs_at(&c->ctx->traj, t);
     model_scales(&c->model, &at, y, scale);
     c->ctx->ref = *ref;
-    if (solver_restart(c->solver, t, y, scale, c->s.rtol, lim, watches_roots(c), c->msg, sizeof c->msg) != 0) {
+    if (solver_restart(c->solver, t, y, scale, solver_tolerance(c->s.rtol), lim, watches_roots(c), c->msg,
+                       sizeof c->msg) != 0) {
         LOG_ERR(c, "%s: %s", fn, c->msg);
         return INST_ERROR;
     }
