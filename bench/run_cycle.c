@@ -78,6 +78,14 @@ static uint64_t fnv(uint64_t h, const double *v, size_t n)
         return 1;                                                      \
     }
 
+static void track_peaks(double *peak, const double *out, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        const double magnitude = out[i] < 0.0 ? -out[i] : out[i];
+        if (magnitude > peak[i]) peak[i] = magnitude;
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 4) {
@@ -104,7 +112,7 @@ int main(int argc, char **argv)
     const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
     const double h = 1e-3, t_end = any ? (argc > 5 ? atof(argv[5]) : 1.0) : 56.0;
     const long n = (long)(t_end / h + 0.5);
-    double out[NOUT], u[4];
+    double out[NOUT], u[4], peak[NOUT] = {0.0}; /* peak: the largest |output| over the run */
     int stats[4] = {0};
     uint64_t digest = 1469598103934665603ull;
     if (!v3) {
@@ -132,6 +140,7 @@ int main(int argc, char **argv)
             if (fmi2DoStep(c, t, h, fmi2True) > fmi2Warning) return fprintf(stderr, "step failed at %g\n", t), 1;
             fmi2GetReal(c, out_vr, nout, out);
             digest = fnv(digest, out, nout);
+            track_peaks(peak, out, nout);
         }
         fmi2GetInteger(c, stat_vr, 4, stats);
         fmi2FreeInstance(c);
@@ -161,6 +170,7 @@ int main(int argc, char **argv)
                 return fprintf(stderr, "step failed at %g\n", t), 1;
             fmi3GetFloat64(c, out_vr, nout, out, nout);
             digest = fnv(digest, out, nout);
+            track_peaks(peak, out, nout);
         }
         fmi3GetInt32(c, stat_vr, 4, stats, 4);
         fmi3FreeInstance(c);
@@ -168,11 +178,14 @@ int main(int argc, char **argv)
     printf("digest %016llx over %ld steps of 1 ms\n", (unsigned long long)digest, n);
     if (any) {
         for (size_t i = 0; i < nout; ++i) printf("%sy%u %.17g", i ? " " : "", (unsigned)out_vr[i], out[i]);
+        printf("\npeak");
+        for (size_t i = 0; i < nout; ++i) printf(" y%u %.17g", (unsigned)out_vr[i], peak[i]);
         printf("\nsolver steps %d rhs %d jac %d restarts %d\n", stats[0], stats[1], stats[2], stats[3]);
         return 0;
     }
     printf("F_a %a F_f %a q %a i_B %a E_B %a\n", out[0], out[1], out[5], out[7], out[15]);
     printf("F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", out[0], out[1], out[5], out[7], out[15]);
+    printf("peak F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", peak[0], peak[1], peak[5], peak[7], peak[15]);
     printf("solver steps %d rhs %d jac %d restarts %d\n", stats[0], stats[1], stats[2], stats[3]);
     return 0;
 }

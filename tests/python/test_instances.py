@@ -164,7 +164,12 @@ def test_solver_failure_matches_a_smooth_run_after_retries():
             t, h, n = 0.0, 0.1, 0
             while t < 1.0 - 1e-12:
                 n += 1
-                assert n < 20000, "the retries do not converge"
+                # a guard against a master that never gets there, not the
+                # claim: every retry restarts CVODE from the saved state, and
+                # ten fresh internal steps at its tolerance (a tenth of the
+                # FMU's 1e-9) cover about 1e-7 s of the charging transient,
+                # so this master needs about 60,000 attempts in all
+                assert n < 200000, "the retries do not converge"
                 f.set_real({"x": 0.02, "V_B": 4000.0})
                 step = min(h, 1.0 - t)
                 saved = f.get_state()

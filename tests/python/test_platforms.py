@@ -13,7 +13,10 @@ every output's bits): the code is compiled as ISO C11 and SUNDIALS with
 libm is the same on both.  The Windows binary calls msvcrt's libm (exp, log,
 pow, acos), whose last bits differ from glibc's; CVODE's step-size control
 carries those into its steps, and the outputs agree to WINDOWS_BOUND of
-their values.
+their values, or of their largest magnitude over the run where that is
+more (the charge and the current long after the voltage is off are
+rounding noise of order 1e-34 C and 1e-30 A: their last bits are not a
+property of the platform).
 """
 
 from __future__ import annotations
@@ -141,13 +144,16 @@ def run(platform: str, v: int, binary: Path, token: str, outputs: list[int] | No
     digest = re.search(r"digest (\w+)", out.stdout).group(1)
     row = lines[1] if outputs else lines[2]
     values = dict(zip(row.split()[::2], map(float, row.split()[1::2])))
-    return {"digest": digest, "values": values, "solver": lines[-1]}
+    peak_row = next(line for line in lines if line.startswith("peak ")).split()[1:]
+    peaks = dict(zip(peak_row[::2], map(float, peak_row[1::2])))
+    return {"digest": digest, "values": values, "peaks": peaks, "solver": lines[-1]}
 
 
 def agree(platform: str, got: dict, native: dict, bound: float = WINDOWS_BOUND) -> None:
     if "windows" in platform or platform == "win64":
         for name, value in native["values"].items():
-            assert got["values"][name] == pytest.approx(value, rel=bound, abs=1e-300), name
+            scale = max(native["peaks"][name], got["peaks"][name])
+            assert got["values"][name] == pytest.approx(value, rel=bound, abs=bound * scale + 1e-300), name
     else:
         assert got["digest"] == native["digest"], "not bit for bit the native run"
         assert got["values"] == native["values"]
