@@ -163,24 +163,24 @@ class Actuator(ParameterSet):
         # jump or a voltage switch at t0 is a real step
         inst.initialize(tol, float(grid[0]), self.params,
                         dict(zip(INPUTS, (voltage.initial, motion.x_start, 0.0, 0.0))))
-        set_inputs = inst.reals_setter(INPUTS)
         get_outputs = inst.reals_getter(out_names)
         outputs = np.empty((len(grid), len(out_names)))
         outputs[0] = get_outputs()
-
+        run_steps = inst.step_loop(INPUTS, out_names)
+        ts, hs = grid[:-1].tolist(), np.diff(grid).tolist()
+        # one call for the whole run, or chunks of it for the progress bar
+        chunk = 2000 if progress else len(hs)
         bar = None
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=len(grid) - 1, unit="step", leave=False, mininterval=0.5, disable=None)
-        do_step = inst.do_step
+            bar = tqdm(total=len(hs), unit="step", leave=False, mininterval=0.5, disable=None)
         try:
-            for k in range(len(grid) - 1):
-                set_inputs(steps[k])
-                do_step(float(grid[k]), float(grid[k + 1] - grid[k]))
-                outputs[k + 1] = get_outputs()
-                if bar is not None and k % 200 == 0:
-                    bar.update(min(200, len(grid) - 1 - bar.n))
+            for k0 in range(0, len(hs), chunk):
+                k1 = min(k0 + chunk, len(hs))
+                run_steps(ts[k0:k1], hs[k0:k1], steps[k0:k1], outputs[k0 + 1:k1 + 1])
+                if bar is not None:
+                    bar.update(k1 - k0)
         finally:
             if bar is not None:
                 bar.close()
@@ -252,7 +252,10 @@ class Actuator(ParameterSet):
 
 def step_inputs(motion: MotionProfile, voltage: VoltageProfile, eval_t: np.ndarray) -> np.ndarray:
     """(V_B, x, v, a) set for each communication step, the profiles at its evaluation time."""
-    return np.array([(voltage.value(float(te)), *motion.state(float(te))) for te in eval_t]).reshape(-1, 4)
+    steps = np.empty((len(eval_t), 4))
+    steps[:, 0] = voltage.values(eval_t)
+    steps[:, 1:] = motion.states(eval_t)
+    return steps
 
 
 def input_columns(motion: MotionProfile, voltage: VoltageProfile, grid: np.ndarray, steps: np.ndarray) -> np.ndarray:

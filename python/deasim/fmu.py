@@ -1,9 +1,10 @@
 """One Co-Simulation instance of an FMU, FMI 2.0 or 3.0, addressed by
 variable names: what Actuator and LoadActuator drive.
 
-The step loop of a run calls the FMI functions through fmpy's ctypes
-bindings on preallocated buffers (`reals_setter`, `reals_getter`): one
-SetReal, DoStep and GetReal per communication step, nothing allocated.
+The step loop of a run (`step_loop`) calls the FMU's C functions directly,
+through the ctypes prototypes fmpy declares, on buffers allocated once: one
+SetReal, DoStep and GetReal per communication step, nothing allocated and
+no Python wrapper between them.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+import numpy as np
 from fmpy import calloc, extract, free, read_model_description
 from fmpy.fmi1 import FMICallException
 
@@ -181,6 +183,62 @@ class CoSimInstance:
             return val
 
         return get_reals
+
+    def step_loop(self, input_names: Sequence[str],
+                  output_names: Sequence[str]) -> Callable[[Sequence[float], Sequence[float], Any, Any], None]:
+        """The inner loop of a run, as one function: for each step k, set the
+        inputs to inputs[k], step from ts[k] by hs[k] and read the outputs
+        into outputs[k] (float64 arrays, one row per step).  The FMU's C
+        functions are called directly on the rows' own memory, without fmpy's
+        Python wrappers and without ctypes converting arguments (a second
+        handle on the loaded library, every argument a ctypes object made
+        once): the Python work per step is a few constant operations, and
+        nothing is copied or allocated.  FMUError as do_step."""
+        lib = ctypes.CDLL(self._fmu.dll._name, handle=self._fmu.dll._handle)  # no argtypes: no conversions
+        v2 = self.fmi_version == 2
+        names = ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal") if v2 else ("fmi3SetFloat64", "fmi3DoStep",
+                                                                         "fmi3GetFloat64")
+        c_set, c_step, c_get = (getattr(lib, n) for n in names)
+        n_in, n_out = len(input_names), len(output_names)
+        in_vr = (ctypes.c_uint * n_in)(*(self.variables[k].vr for k in input_names))
+        out_vr = (ctypes.c_uint * n_out)(*(self.variables[k].vr for k in output_names))
+        n_in_c, n_out_c = ctypes.c_size_t(n_in), ctypes.c_size_t(n_out)
+        component = ctypes.c_void_p(self._fmu.component)
+        t_c, h_c = ctypes.c_double(), ctypes.c_double()
+        if v2:
+            step_args: tuple[Any, ...] = (component, t_c, h_c, ctypes.c_int(1))
+        else:
+            step_args = (component, t_c, h_c, ctypes.c_bool(True), *(ctypes.byref(v) for v in self._dostep_out))
+        messages = self.messages
+        errors_since = self.errors_since
+
+        def run(ts: Sequence[float], hs: Sequence[float], inputs: Any, outputs: Any) -> None:
+            inputs = np.ascontiguousarray(inputs, dtype=np.float64)
+            direct = outputs.dtype == np.float64 and outputs.flags.c_contiguous
+            target = outputs if direct else np.empty(outputs.shape)
+            assert inputs.shape == (len(hs), n_in) and target.shape == (len(hs), n_out)
+            in_base, out_base = inputs.ctypes.data, target.ctypes.data
+            in_row, out_row = 8 * n_in, 8 * n_out
+            mark = len(messages)
+            for k in range(len(hs)):
+                values = ctypes.c_void_p(in_base + k * in_row)
+                status = c_set(component, in_vr, n_in_c, values) if v2 else c_set(component, in_vr, n_in_c, values,
+                                                                                n_in_c)
+                if status > 1:
+                    raise FMUError(names[0], status, errors_since(mark)[-3:])
+                t_c.value, h_c.value = ts[k], hs[k]
+                status = c_step(*step_args)
+                if status > 1:
+                    raise FMUError(names[1], status, errors_since(mark)[-3:])
+                values = ctypes.c_void_p(out_base + k * out_row)
+                status = c_get(component, out_vr, n_out_c, values) if v2 else c_get(component, out_vr, n_out_c,
+                                                                                  values, n_out_c)
+                if status > 1:
+                    raise FMUError(names[2], status, errors_since(mark)[-3:])
+            if not direct:
+                outputs[...] = target
+
+        return run
 
     def do_step(self, t: float, h: float) -> StepResult:
         """One communication step; FMUError with the last messages if refused."""

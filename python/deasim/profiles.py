@@ -167,6 +167,30 @@ class MotionProfile:
         nxt = self.segments[i + 1].x0 if i + 1 < len(self.segments) else self._x
         return nxt, 0.0, 0.0
 
+    def states(self, times: Sequence[float] | np.ndarray) -> np.ndarray:
+        """(x, v, a) at each of the times, as `state` gives them (the same
+        arithmetic, element by element, so the same bits), in one pass."""
+        t = np.asarray(times, dtype=float)
+        out = np.empty((t.size, 3))
+        if not self.segments:
+            out[:] = (self.x_start, 0.0, 0.0)
+            return out
+        segs = self.segments
+        t0 = np.array(self._t0s)
+        t1, x0, v0, a = (np.array([getattr(s, f) for s in segs]) for f in ("t1", "x0", "v0", "a"))
+        # where the chain goes on after each segment's end (a jump or the end)
+        nxt = np.array([segs[i + 1].x0 for i in range(len(segs) - 1)] + [self._x])
+        i = np.searchsorted(t0, t, side="right") - 1
+        k = np.maximum(i, 0)
+        tau = t - t0[k]
+        out[:, 0] = x0[k] + tau * (v0[k] + 0.5 * a[k] * tau)
+        out[:, 1] = v0[k] + a[k] * tau
+        out[:, 2] = a[k]
+        after = (i >= 0) & (t >= t1[k])
+        out[after] = np.column_stack((nxt[k[after]], np.zeros(int(after.sum())), np.zeros(int(after.sum()))))
+        out[i < 0] = (segs[0].x0, 0.0, 0.0)
+        return out
+
     def state_before(self, t: float) -> tuple[float, float, float]:
         """(x, v, a) at t-, the left limit: where a step that ends at t arrives."""
         i = bisect.bisect_left(self._t0s, t) - 1 if self.segments else -1
@@ -237,6 +261,12 @@ class VoltageProfile:
                 break
         return v
 
+    def values(self, times: Sequence[float] | np.ndarray) -> np.ndarray:
+        """V_B at each of the times, as `value` gives it, in one pass."""
+        t = np.asarray(times, dtype=float)
+        levels = np.array([self.initial] + [v for _, v in self.switches])
+        return levels[np.searchsorted(np.array([ts for ts, _ in self.switches]), t, side="right")]
+
     def value_before(self, t: float) -> float:
         """V_B(t-), the left limit."""
         v = self.initial
@@ -286,14 +316,14 @@ def evaluation_times(grid: np.ndarray, breakpoints: Iterable[float], dt: float) 
     hair after a regular point still takes effect at that point."""
     bps = sorted(set(breakpoints))
     out = np.array(grid, dtype=float)
-    for k, t in enumerate(out):
-        # every breakpoint that is this instant, the latest wins: the profile
-        # is read after all of them
-        j = max(bisect.bisect_left(bps, t) - 1, 0)
-        while j < len(bps) and (bps[j] <= t or same_instant(bps[j], t, dt)):
-            if same_instant(bps[j], t, dt):
-                out[k] = max(out[k], bps[j])
-            j += 1
+    # a breakpoint can only be the same instant as the grid points beside it
+    # (communication_grid keeps them further apart than rounding); the
+    # latest of those that are wins, the profile being read after all of them
+    for b in bps:
+        i = int(np.searchsorted(grid, b))
+        for k in (i - 1, i, i + 1):
+            if 0 <= k < len(out) and same_instant(b, float(grid[k]), dt):
+                out[k] = max(out[k], b)
     return out
 
 

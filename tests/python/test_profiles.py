@@ -106,3 +106,32 @@ def test_grid_holds_every_breakpoint_and_snaps_rounding_twins():
     e = evaluation_times(g, bps, 0.02)
     k = int(np.argmin(np.abs(g - 3.0)))
     assert m.state(float(e[k])) == (0.022, 0.0, 0.0)
+
+
+def test_profiles_evaluated_in_one_pass_give_the_same_bits_as_one_at_a_time():
+    """MotionProfile.states and VoltageProfile.values (what a run feeds the
+    FMU) are `state` and `value` element by element, bit for bit: at every
+    segment boundary, on both sides of it, before the start and after the end."""
+    motion = (MotionProfile(0.014, t_start=0.2).hold(0.3).move(0.036, 0.8e-3, 1.6e-3).step(0.030)
+              .ramp(0.020, 1e-3).hold(0.5))
+    volts = VoltageProfile(100.0).set(0.2, 4000.0).set(0.2, 5000.0).set(3.3, 0.0).set(20.0, 2500.0)
+    edges = np.array(motion.breakpoints() + volts.breakpoints())
+    t = np.concatenate([np.linspace(0.0, motion.end_time + 1.0, 3001), edges, np.nextafter(edges, -np.inf),
+                        np.nextafter(edges, np.inf)])
+    states = motion.states(t)
+    values = volts.values(t)
+    for k, tk in enumerate(map(float, t)):
+        assert tuple(states[k]) == motion.state(tk), tk
+        assert values[k] == volts.value(tk), tk
+
+
+def test_evaluation_times_take_the_latest_breakpoint_at_each_grid_point():
+    """A breakpoint a hair after a regular point is read at that point (and
+    the latest of several such), every other point evaluates at itself."""
+    dt = 0.01
+    grid = communication_grid(0.0, 1.0, dt, [0.5 + 1e-13, 0.5 + 2e-13, 0.7 - 1e-13, 0.255])
+    eval_t = evaluation_times(grid, [0.5 + 1e-13, 0.5 + 2e-13, 0.7 - 1e-13, 0.255], dt)
+    expected = grid.copy()
+    expected[np.argmin(np.abs(grid - 0.5))] = 0.5 + 2e-13
+    assert np.array_equal(eval_t, expected)
+    assert 0.255 in grid and 0.255 in eval_t
