@@ -20,6 +20,20 @@ INTERFACES = ("cs", "me")
 __all__ = ["Actuator", "FMUError", "ParamSource", "Result", "Variable", "load_parameters"]
 
 
+@dataclass(frozen=True)
+class PreparedInputs:
+    """The inputs of a run along two profiles (Actuator.prepare): the
+    communication grid, where each step evaluates the profiles, the inputs
+    (V_B, x, v, a) set for each step, and the input columns of the result."""
+
+    motion: MotionProfile
+    voltage: VoltageProfile
+    grid: np.ndarray
+    eval_t: np.ndarray
+    steps: np.ndarray
+    columns: np.ndarray
+
+
 @dataclass
 class Result:
     """A run's time series: one row per communication point (values at the end
@@ -105,6 +119,27 @@ class Actuator(ParameterSet):
         """The warnings the FMU logged in the last run."""
         return list(self._last_warnings)
 
+    def prepare(self, motion: MotionProfile, voltage: VoltageProfile | None = None, dt: float = 0.01,
+                t_end: float | None = None, grid: np.ndarray | None = None) -> "PreparedInputs":
+        """What a run feeds the FMU along the profiles, computed once: the
+        communication grid of step dt (every profile breakpoint added) or the
+        given grid, each step's inputs, and the input columns of the result.
+        run_prepared runs it as often as wanted (a fit simulates the same
+        measurement thousands of times with other constants)."""
+        voltage = voltage or VoltageProfile(0.0)
+        t0 = motion.t_start
+        if t_end is None:
+            t_end = max(motion.end_time, max(voltage.breakpoints(), default=t0))
+        breaks = motion.breakpoints() + voltage.breakpoints()
+        if grid is None:
+            grid = communication_grid(t0, t_end, dt, breaks)
+        else:
+            grid = np.asarray(grid, dtype=float)
+            dt = float(np.min(np.diff(grid)))
+        eval_t = evaluation_times(grid, breaks, dt)
+        steps = step_inputs(motion, voltage, eval_t[:-1])
+        return PreparedInputs(motion, voltage, grid, eval_t, steps, input_columns(motion, voltage, grid, steps))
+
     def run(
         self,
         motion: MotionProfile,
@@ -118,27 +153,21 @@ class Actuator(ParameterSet):
     ) -> Result:
         """Runs the FMU along the profiles on a communication grid of step dt
         (every profile breakpoint added), or on the given grid."""
-        voltage = voltage or VoltageProfile(0.0)
-        t0 = motion.t_start
-        if t_end is None:
-            t_end = max(motion.end_time, max(voltage.breakpoints(), default=t0))
-        breaks = motion.breakpoints() + voltage.breakpoints()
-        if grid is None:
-            grid = communication_grid(t0, t_end, dt, breaks)
-        else:
-            grid = np.asarray(grid, dtype=float)
-            dt = float(np.min(np.diff(grid)))
+        return self.run_prepared(self.prepare(motion, voltage, dt, t_end, grid), outputs, progress, tolerance)
+
+    def run_prepared(self, prepared: "PreparedInputs", outputs: Iterable[str] | None = None, progress: bool = False,
+                     tolerance: float | None = None) -> Result:
+        """Runs the FMU on inputs `prepare` computed (see run)."""
         out_names = tuple(outputs) if outputs is not None else self.outputs
         for n in out_names:
             if n not in self.variables or self.variables[n].causality != "output":
                 raise ValueError(f"unknown output {n!r}; outputs are {', '.join(self.outputs)}")
         tol = tolerance or self.tolerance
-        eval_t = evaluation_times(grid, breaks, dt)
-        steps = step_inputs(motion, voltage, eval_t[:-1])
+        motion, voltage, grid, steps = prepared.motion, prepared.voltage, prepared.grid, prepared.steps
         table = np.empty((len(grid), 5 + len(out_names)))
-        table[:, :5] = input_columns(motion, voltage, grid, steps)
+        table[:, :5] = prepared.columns
         if self.interface == "me":
-            table[:, 5:] = self._run_model_exchange(motion, voltage, grid, eval_t, steps, out_names, tol)
+            table[:, 5:] = self._run_model_exchange(motion, voltage, grid, prepared.eval_t, steps, out_names, tol)
         else:
             table[:, 5:] = self._run_co_simulation(motion, voltage, grid, steps, out_names, tol, progress)
         self.runs += 1

@@ -170,6 +170,8 @@ def fit_benchmark() -> None:
     res = fit_film(data[0], data[1])
     print(f"  fit of 8 constants on 2 ramp-hold tests ({sum(m.t.size for m in data)} samples): {res.seconds:.1f} s, "
           f"{res.fmu_runs} FMU runs ({1e3 * res.seconds / res.fmu_runs:.1f} ms per run on 2 cores)")
+    for name, seconds in res.stages.items():
+        print(f"    {seconds:6.2f} s  {name}")
 
 
 def _silent(*args: object) -> None:

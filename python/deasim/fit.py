@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from deasim import seed_equations as eq
-from deasim.actuator import Actuator, FMUError
+from deasim.actuator import Actuator, FMUError, PreparedInputs
 from deasim.profiles import MotionProfile, VoltageProfile
 
 FILM_KEYS = ("ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2",
@@ -94,19 +94,32 @@ def profiles_of(m: Measurement) -> tuple[MotionProfile, VoltageProfile]:
 class Simulator:
     """Runs measurements through the FMU with trial constants; counts runs."""
 
-    def __init__(self, fixed: dict[str, Any], fmu: str | Path | None = None, tolerance: float = 1e-9) -> None:
+    def __init__(self, fixed: dict[str, Any], fmu: str | Path | None = None, tolerance: float = 1e-8) -> None:
+        # tolerance 1e-8: CVODE works at a tenth of it (1e-9), far below the
+        # finite-difference steps of the fit (1e-4)
         self.fixed = {"frame.enabled": False, **fixed}
         self.act = Actuator(fmu, tolerance=tolerance)
         self.runs = 0
+        # each measurement's inputs, prepared once: a fit runs the same
+        # measurements thousands of times (keyed by identity, the measurement
+        # kept with its entry)
+        self._prepared: dict[int, tuple[Measurement, PreparedInputs]] = {}
+
+    def prepared(self, m: Measurement) -> PreparedInputs:
+        entry = self._prepared.get(id(m))
+        if entry is None or entry[0] is not m:
+            motion, volts = profiles_of(m)
+            entry = self._prepared[id(m)] = (m, self.act.prepare(motion, volts, grid=m.t))
+        return entry[1]
 
     def force(self, m: Measurement, film: dict[str, float]) -> np.ndarray:
         return self.force_and_current(m, film)[0]
 
     def force_and_current(self, m: Measurement, film: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
-        motion, volts = profiles_of(m)
+        prepared = self.prepared(m)
         self.runs += 1
         with self.act.overridden({**self.fixed, **film}):
-            res = self.act.run(motion, volts, grid=m.t, outputs=["F_f", "i_B"])
+            res = self.act.run_prepared(prepared, outputs=["F_f", "i_B"])
         return res["F_f"], res["i_B"]
 
     def close(self) -> None:
@@ -248,6 +261,7 @@ class FitResult:
     seconds: float = 0.0
     fmu_runs: int = 0
     starts: list[dict[str, Any]] = field(default_factory=list)
+    stages: dict[str, float] = field(default_factory=dict)  # seconds of each stage, in order
 
     def to_json(self, path: str | Path, fixed: dict[str, Any]) -> Path:
         doc = {
@@ -256,7 +270,8 @@ class FitResult:
             "values": {**{k: v for k, v in fixed.items() if k != "frame.enabled"}, **self.values},
             "fit": {"two_step": self.two_step, "standard_errors": self.std_errors,
                     "correlation": {"order": list(self.std_errors), "matrix": self.correlation},
-                    "rms": self.rms, "seconds": self.seconds, "fmu_runs": self.fmu_runs, "starts": self.starts},
+                    "rms": self.rms, "seconds": self.seconds, "stage_seconds": self.stages, "fmu_runs": self.fmu_runs,
+                    "starts": self.starts},
         }
         path = Path(path)
         path.write_text(json.dumps(doc, indent=2) + "\n")
@@ -279,6 +294,14 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
     The refinement's starts run in a process pool of `start_method` ("fork",
     "spawn", "forkserver"; default: the platform's)."""
     t_start = time.perf_counter()
+    stages: dict[str, float] = {}
+    clock = [t_start]
+
+    def stage(name: str) -> None:
+        now = time.perf_counter()
+        stages[name] = now - clock[0]
+        clock[0] = now
+
     fixed = dict(fixed or {})
     sim = Simulator(fixed, fmu)
     try:
@@ -294,6 +317,7 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
 
         # seed step 1: Ogden from the fast ramp as if elastic
         ogden = elastic_fit(elastic, geom, seed=seed)
+        stage("elastic (seed step 1, closed form)")
         # seed step 2: Prony by eq. (40) on the ramp-hold test, Ogden fixed
         rh = thin(relaxation)
 
@@ -306,11 +330,12 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
                 return np.full(rh.t.size, 1e3)
 
         w0 = to_z({**ogden, "prony.c1": 0.4, "prony.c2": 0.3, "prony.nu1": 1.0, "prony.nu2": 0.05})[4:]
-        # finite-difference steps well above the solver's noise (tolerance 1e-9)
+        # finite-difference steps well above the solver's noise (CVODE at 1e-9)
         r2 = least_squares(resid_prony, w0, bounds=(Z_BOUNDS[0][4:], Z_BOUNDS[1][4:]), x_scale="jac", max_nfev=60,
                            diff_step=1e-4)
         two_step = from_z(np.concatenate([to_z({**ogden, "prony.c1": 0.3, "prony.c2": 0.3, "prony.nu1": 1.0,
                                                 "prony.nu2": 0.1})[:4], r2.x]))
+        stage("relaxation (seed step 2, eq. 40)")
 
         # joint refinement of all eight through the FMU, on all the fit data, from
         # several starts (the seed's result and perturbations of it), two at a
@@ -334,10 +359,12 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
                 results = pool.map(job, z_starts)
         else:
             results = [job(z) for z in z_starts]
+        stage(f"joint refinement, {len(z_starts)} starts on {workers} processes")
         tried = [{"start": j, "cost": r[1], "nfev": r[2]} for j, r in enumerate(results)]
         runs_elsewhere = sum(r[3] for r in results)
         j_best = int(np.argmin([r[1] for r in results]))
         best = _polish(sim, thin_data, results[j_best][0], (lo, hi))
+        stage("polish of the best start")
         values = params_of(best.x)
         keys = FILM_KEYS + (ELEC_KEYS if with_current else ())
 
@@ -363,9 +390,10 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         rms = {}
         for label, film in (("two_step", two_step), ("refined", values)):
             rms[label] = rms_report(sim, film, list(fit_data) + list(validate))
+        stage("standard errors and RMS on every file")
         return FitResult(values, two_step, dict(zip(keys, map(float, se))),
                          [[float(v) for v in row] for row in corr], rms, time.perf_counter() - t_start,
-                         sim.runs + runs_elsewhere, tried)
+                         sim.runs + runs_elsewhere, tried, stages)
     finally:
         sim.close()
 
