@@ -52,50 +52,95 @@ def c_driver(repeats: int) -> str:
     return out.stdout + out.stderr
 
 
-def callgrind_per_step(steps: tuple[float, ...] = (1e-3, 1e-2, 0.1)) -> str:
-    """Instructions per fmi2DoStep from callgrind (deterministic, unlike
-    times on a shared machine): the C driver on the packaged FMU's binary,
-    the default 6 kV cycle at tolerance 1e-6, counting inside fmi2DoStep."""
+def _callgrind_count(command: list[str], function: str) -> int | None:
+    """Instructions callgrind counts inside `function` over the command."""
     import os
     import re
-    import shutil
     import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out_file = os.path.join(tmp, "cg.out")
+        run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
+                              f"--toggle-collect={function}", *command], capture_output=True, text=True, timeout=1800)
+    total = re.search(r"Collected : (\d+)", run.stderr)
+    return int(total.group(1)) if total else None
+
+
+def run_cycle_driver() -> Path | None:
+    """bench/run_cycle.c as ./build.sh builds it (build/run_cycle in a checkout)."""
+    exe = Path(__file__).resolve().parents[2] / "build" / "run_cycle"
+    return exe if exe.exists() else None
+
+
+def callgrind_per_step(steps: tuple[float, ...] = (1e-3, 1e-2, 0.1)) -> tuple[str, dict[float, float]]:
+    """Instructions per fmi2DoStep from callgrind (deterministic, unlike
+    times on a shared machine): the C driver on the packaged FMU's binary,
+    the default 6 kV cycle at tolerance 1e-6, counting inside fmi2DoStep;
+    then the load FMU (ConstantForceDEA_Load) over 1 s at its default inputs
+    (released at rest, it runs into its stop) in 1 ms steps."""
+    import re
+    import shutil
 
     from fmpy import extract, read_model_description
 
+    from deasim.resources import LOAD_MODEL, fmu_path
+
     exe = data_dir() / "bench_dostep"
     if shutil.which("valgrind") is None or not exe.exists():
-        return "(callgrind: valgrind or the C driver is missing; ./build.sh bench installs valgrind)"
+        return "(callgrind: valgrind or the C driver is missing; ./build.sh bench installs valgrind)", {}
+    lines, per_step = [], {}
     fmu = default_fmu_path()
     unzipped = extract(str(fmu))
-    lines = []
     try:
         so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA.so"
         guid = read_model_description(str(fmu)).guid
         for h in steps:
-            with tempfile.TemporaryDirectory() as tmp:
-                out_file = os.path.join(tmp, "cg.out")
-                run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
-                                      "--toggle-collect=fmi2DoStep", str(exe), str(so), guid, "1", "1e-6", "5",
-                                      repr(h)], capture_output=True, text=True, timeout=1800)
-                total = re.search(r"Collected : (\d+)", run.stderr)
-                n = re.search(r"^\s*\S+\s+(\d+)\s", run.stdout, re.M)
-                if not (total and n):
-                    lines.append(f"  {h:g} s steps: callgrind gave no count ({run.stderr[-200:]})")
-                    continue
-                lines.append(f"  {h:g} s steps: {int(total.group(1)) / int(n.group(1)):,.0f} instructions per "
-                             f"fmi2DoStep ({int(n.group(1))} steps)")
+            total = _callgrind_count([str(exe), str(so), guid, "1", "1e-6", "5", repr(h)], "fmi2DoStep")
+            out = subprocess.run([str(exe), str(so), guid, "1", "1e-6", "5", repr(h)], capture_output=True,
+                                 text=True, timeout=600).stdout
+            n = re.search(r"^\s*\S+\s+(\d+)\s", out, re.M)
+            if not (total and n):
+                lines.append(f"  {h:g} s steps: callgrind gave no count")
+                continue
+            per_step[h] = total / int(n.group(1))
+            lines.append(f"  ConstantForceDEA, {h:g} s steps: {per_step[h]:,.0f} instructions per fmi2DoStep "
+                         f"({int(n.group(1))} steps)")
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
-    return "\n".join(lines)
+    driver = run_cycle_driver()
+    load = fmu_path(None, LOAD_MODEL, 2)
+    if driver is None:
+        lines.append("  ConstantForceDEA_Load: build/run_cycle is missing (./build.sh builds it)")
+        return "\n".join(lines), per_step
+    unzipped = extract(str(load))
+    try:
+        so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA_Load.so"
+        guid = read_model_description(str(load)).guid
+        total = _callgrind_count([str(driver), "2", str(so), guid, "any", "1.0", "101"], "fmi2DoStep")
+        if total:
+            lines.append(f"  ConstantForceDEA_Load, 1 ms steps over 1 s from rest into its stop: "
+                         f"{total / 1000:,.0f} instructions per fmi2DoStep (1000 steps)")
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+    return "\n".join(lines), per_step
 
 
-def fmpy_low_level(dt: float, repeats: int) -> tuple[float, int]:
-    """Microseconds per step of deasim's step loop (fmpy's ctypes bindings:
-    SetReal, DoStep, GetReal of every output each step)."""
+def c_ns_per_step(text: str) -> dict[float, float]:
+    """The C driver's median ns per doStep, by communication step, from its table."""
+    import re
+
+    found = {}
+    for m in re.finditer(r"^\s*([0-9.e-]+)\s+\d+\s+([0-9.]+)\s", text, re.M):
+        found[float(m.group(1))] = float(m.group(2))
+    return found
+
+
+def actuator_run(dt: float, repeats: int, fmi: int) -> tuple[float, int]:
+    """Microseconds per step of Actuator.run on the default work cycle
+    (tolerance 1e-6, every output read), median of the runs."""
     motion, volts, _ = work_cycle_profiles()
     times = []
-    with Actuator(tolerance=1e-6) as act:
+    with Actuator(tolerance=1e-6, fmi=fmi) as act:
         n = 0
         for _ in range(repeats):
             t0 = time.perf_counter()
@@ -103,6 +148,23 @@ def fmpy_low_level(dt: float, repeats: int) -> tuple[float, int]:
             times.append(time.perf_counter() - t0)
             n = len(res) - 1
     return 1e6 * statistics.median(times) / n, n
+
+
+def sweep_benchmark(runs: int = 100) -> list[str]:
+    """ms per run of a `runs`-point Monte Carlo sweep of the thrust scenario
+    (the frame's three stiffnesses drawn), on 2 worker processes and on 1."""
+    from deasim.sweep import Spec, run_dask
+
+    spec = Spec.from_dict({"scenario": "thrust", "vary": {f"frame.K{k}": {"normal": {"rel": 0.05}} for k in (1, 3)},
+                           "samples": runs, "seed": 1, "summaries": ["on_thrust_mean_N", "on_thrust_band_N"]})
+    lines = []
+    for workers in (2, 1):
+        t0 = time.perf_counter()
+        rows = run_dask(spec, None, workers)
+        seconds = time.perf_counter() - t0
+        lines.append(f"  {len(rows)}-run sweep of the thrust scenario on {workers} worker(s): "
+                     f"{1e3 * seconds / len(rows):.0f} ms per run ({seconds:.1f} s in all, cluster start-up included)")
+    return lines
 
 
 def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
@@ -126,9 +188,11 @@ def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
     return 1e6 * statistics.median(times) / (len(grid) - 1), len(grid) - 1
 
 
-def twin_versus_fmu(dt: float, repeats: int) -> tuple[float, float, float]:
-    """Wall time of the scipy twin and of the FMU (deasim loop) on the same
-    work cycle and grid, and their worst disagreement (fraction of range)."""
+def twin_versus_fmu(dt: float, repeats: int, c_ns: float | None) -> str:
+    """The scipy reference (the Python twin: solve_ivp, Radau) on the default
+    work cycle at the FMU's default tolerance 1e-6, against the FMU on the
+    same cycle and grid: through the C driver (its ns per doStep times the
+    steps) and through deasim; with their worst disagreement."""
     from deasim.profiles import communication_grid
     from deasim.twin import Twin
 
@@ -138,15 +202,21 @@ def twin_versus_fmu(dt: float, repeats: int) -> tuple[float, float, float]:
     t_twin, t_fmu = [], []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        tw = Twin(params).run(motion, volts, grid)
+        tw = Twin(params).run(motion, volts, grid, rtol=1e-6)
         t_twin.append(time.perf_counter() - t0)
-    with Actuator(tolerance=1e-10) as act:
+    with Actuator(tolerance=1e-6) as act:
         for _ in range(repeats):
             t0 = time.perf_counter()
             res = act.run(motion, volts, grid=grid)
             t_fmu.append(time.perf_counter() - t0)
     worst = max(float(np.max(np.abs(tw[n] - res[n]))) / max(float(np.ptp(res[n])), 1e-300) for n in tw)
-    return statistics.median(t_twin), statistics.median(t_fmu), worst
+    twin_s, fmu_s = statistics.median(t_twin), statistics.median(t_fmu)
+    steps = len(grid) - 1
+    line = (f"  scipy twin (Radau, rtol 1e-6) {twin_s:.3f} s for the {steps} steps of {dt:g} s;"
+            f" the FMU through deasim {fmu_s:.3f} s: {twin_s / fmu_s:.0f} x faster")
+    if c_ns:
+        line += f"; from C ({c_ns:.0f} ns per doStep) {twin_s / (c_ns * 1e-9 * steps):.0f} x faster"
+    return line + f"; worst disagreement {worst:.2g} of range"
 
 
 def fit_benchmark() -> None:
@@ -182,20 +252,27 @@ def main(args: argparse.Namespace) -> int:
     repeats = max(1, int(getattr(args, "repeats", 5)))
     print(f"machine: {machine()}")
     print("\n== C driver (dlopen, no Python between steps)")
-    print(c_driver(max(repeats, 3)).rstrip())
+    c_text = c_driver(max(repeats, 3)).rstrip()
+    print(c_text)
+    c_ns = c_ns_per_step(c_text)
     print("\n== callgrind: instructions inside fmi2DoStep (deterministic)")
-    print(callgrind_per_step())
-    print("\n== through Python (default work cycle, tolerance 1e-6, median of runs)")
-    for dt in (1e-3, 1e-2):
-        us, n = fmpy_low_level(dt, repeats)
-        print(f"  deasim step loop over fmpy's bindings, dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
+    cg_text, _ = callgrind_per_step()
+    print(cg_text)
+    print("\n== through Python: Actuator.run on the default work cycle, tolerance 1e-6, every output (median of runs)")
+    for fmi in (2, 3):
+        for dt in (1e-3, 1e-2):
+            us, n = actuator_run(dt, repeats, fmi)
+            own = c_ns.get(dt)
+            over = f", {us - 1e-3 * own:5.2f} us over the FMU's own {1e-3 * own:.2f}" if own else ""
+            print(f"  FMI {fmi}, dt = {dt:g} s: {us:6.2f} us/step{over} ({n} steps)")
     for dt in (1e-3, 1e-2):
         us, n = fmpy_simulate(dt, max(1, repeats // 2))
-        print(f"  fmpy.simulate_fmu,                     dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
-    print("\n== Python twin (scipy solve_ivp, Radau, rtol 1e-11) against the FMU (tolerance 1e-10), same cycle, dt = 0.01 s")
-    t_twin, t_fmu, worst = twin_versus_fmu(0.01, max(1, min(repeats, 3)))
-    print(f"  twin {t_twin:.3f} s, FMU through deasim {t_fmu:.3f} s: the FMU is {t_twin / t_fmu:.0f} x faster;"
-          f" outputs agree to {worst:.2g} of their range")
+        print(f"  fmpy.simulate_fmu (for comparison), dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
+    print("\n== the FMU against the scipy reference of the same cycle")
+    print(twin_versus_fmu(1e-3, max(1, min(repeats, 3)), c_ns.get(1e-3)))
+    if getattr(args, "sweep", True):
+        print("\n== sweeps (deasim sweep on Dask)")
+        print("\n".join(sweep_benchmark()))
     if getattr(args, "fit", False):
         print("\n== film identification (python -m deasim fit) at the acceptance size")
         fit_benchmark()
