@@ -74,17 +74,28 @@ set(DEA_GENERATED_DIR "" CACHE PATH "The native build's generated/ folder (cross
 # binaries/PLATFORM3 of the FMI 3 file
 set(DEA_EXTRA_BINARIES "" CACHE STRING "Cross-built binaries to pack: DIR;PLATFORM2;PLATFORM3;EXT;...")
 
+# fmu_src/ by layer (README, Layout): physics/ the seed's subsystems and
+# their assembly; bindings/ one table of every variable and the model hooks
+# per FMU; core/ the version-neutral instance; fmi/ the per-standard shims;
+# solver/ the CVODE driver; generator/ the model descriptions; common/ the
+# number formatting of messages.
+
 # The physics: one unit per subsystem of the seed and their assembly, pure
 # functions over plain structs, shared by every FMU.
 add_library(dea_physics STATIC
-  fmu_src/film_electrical.c fmu_src/film_qlv.c fmu_src/frame.c fmu_src/dea_model.c fmu_src/load_model.c
-  fmu_src/text.c fmu_src/var_table.c)
-target_include_directories(dea_physics PUBLIC fmu_src)
+  fmu_src/physics/film_electrical.c fmu_src/physics/film_qlv.c fmu_src/physics/frame.c
+  fmu_src/physics/dea_model.c fmu_src/physics/load_model.c fmu_src/common/text.c)
+target_include_directories(dea_physics PUBLIC fmu_src/physics fmu_src/common)
 target_link_libraries(dea_physics PUBLIC m)
 
-add_library(dea_solver STATIC fmu_src/cvode_driver.c)
-target_include_directories(dea_solver PUBLIC fmu_src ${SUNDIALS_INCLUDE_DIR})
+add_library(dea_solver STATIC fmu_src/solver/cvode_driver.c)
+target_include_directories(dea_solver PUBLIC fmu_src/solver PRIVATE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(dea_solver PUBLIC dea_physics ${SUNDIALS_STATIC} m)
+
+# What every binding sees: its table's machinery (range checks) and the model API.
+add_library(dea_bindings STATIC fmu_src/bindings/var_table.c)
+target_include_directories(dea_bindings PUBLIC fmu_src/bindings fmu_src/solver)
+target_link_libraries(dea_bindings PUBLIC dea_physics)
 
 # What the cross builds need from the native one: the interface tokens.
 if(NOT DEA_CROSS)
@@ -95,13 +106,15 @@ endif()
 # shim, the interface token; exports restricted to the standard's functions
 # (a version script for ELF; on Windows the headers' dllexport, and libgcc
 # linked in so that the DLL needs nothing beyond the system's).
+set(DEA_CORE_SOURCES fmu_src/core/instance.c)
 function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
-  add_library(${NAME}_core STATIC fmu_src/instance.c ${BINDING_SOURCE} ${gen_dir}/token.c)
+  add_library(${NAME}_core STATIC ${DEA_CORE_SOURCES} ${BINDING_SOURCE} ${gen_dir}/token.c)
   target_compile_definitions(${NAME}_core PUBLIC MODEL_BINDING="${BINDING_HEADER}")
-  target_link_libraries(${NAME}_core PUBLIC dea_solver)
+  target_include_directories(${NAME}_core PUBLIC fmu_src/core)
+  target_link_libraries(${NAME}_core PUBLIC dea_solver dea_bindings)
   foreach(v 2 3)
     set(lib ${NAME}_fmi${v})
-    add_library(${lib} SHARED fmu_src/fmi${v}_functions.c)
+    add_library(${lib} SHARED fmu_src/fmi/fmi${v}_functions.c)
     set_target_properties(${lib} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v}
                           RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v})
@@ -111,8 +124,8 @@ function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
       target_link_options(${lib} PRIVATE -static-libgcc -Wl,--no-undefined)
     else()
       target_link_options(${lib} PRIVATE
-        -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map -Wl,--no-undefined)
-      set_property(TARGET ${lib} APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/fmu_src/exports${v}.map)
+        -Wl,--version-script=${CMAKE_SOURCE_DIR}/fmu_src/fmi/exports${v}.map -Wl,--no-undefined)
+      set_property(TARGET ${lib} APPEND PROPERTY LINK_DEPENDS ${CMAKE_SOURCE_DIR}/fmu_src/fmi/exports${v}.map)
     endif()
   endforeach()
 endfunction()
@@ -127,10 +140,10 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
   endif()
   set(gen_dir ${CMAKE_BINARY_DIR}/generated/${NAME})
   # the generator links the binding for the model's nominals at the defaults
-  add_executable(gen_${NAME} fmu_src/gen_model_description.c ${BINDING_SOURCE})
+  add_executable(gen_${NAME} fmu_src/generator/gen_model_description.c ${BINDING_SOURCE})
   target_compile_definitions(gen_${NAME} PRIVATE MODEL_BINDING="${BINDING_HEADER}" MODEL_VERSION="${PROJECT_VERSION}")
-  target_include_directories(gen_${NAME} PRIVATE fmu_src)
-  target_link_libraries(gen_${NAME} PRIVATE dea_physics)
+  target_include_directories(gen_${NAME} PRIVATE fmu_src/core)
+  target_link_libraries(gen_${NAME} PRIVATE dea_physics dea_bindings)
   add_custom_command(
     OUTPUT ${gen_dir}/token.c ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}/fmi2 ${gen_dir}/fmi3
@@ -195,10 +208,10 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
   add_custom_target(${NAME}_fmus ALL DEPENDS ${fmu2} ${fmu3})
 endfunction()
 
-add_fmu(ConstantForceDEA dea_binding.h fmu_src/dea_binding.c)
-add_fmu(ConstantForceDEA_Load load_binding.h fmu_src/load_binding.c)
+add_fmu(ConstantForceDEA dea_binding.h fmu_src/bindings/dea_binding.c)
+add_fmu(ConstantForceDEA_Load load_binding.h fmu_src/bindings/load_binding.c)
 # a spring-damper load for co-simulation with the load FMU, on the same core
-add_fmu(LoadSpringDamper spring_binding.h fmu_src/spring_binding.c)
+add_fmu(LoadSpringDamper spring_binding.h fmu_src/bindings/spring_binding.c)
 
 # The work cycle on one binary (FMI 2 or 3), built for each target, so that
 # each platform's binary runs where it is meant to (natively, wine64,
@@ -217,7 +230,7 @@ endif()
 enable_testing()
 foreach(t film_electrical film_qlv frame dea_model load_model)
   add_executable(test_${t} tests/c/test_${t}.c)
-  target_link_libraries(test_${t} PRIVATE dea_physics)
+  target_link_libraries(test_${t} PRIVATE dea_bindings)
   target_include_directories(test_${t} PRIVATE tests/c)
   add_test(NAME c_${t} COMMAND test_${t})
 endforeach()
@@ -230,7 +243,7 @@ add_test(NAME c_cvode_driver COMMAND test_cvode_driver)
 
 # Benchmark: fmi2DoStep timed from C through dlopen (not a test).
 add_executable(bench_dostep bench/bench_dostep.c ${CMAKE_BINARY_DIR}/generated/ConstantForceDEA/token.c)
-target_include_directories(bench_dostep PRIVATE ${FMI_HEADERS_DIR} fmu_src)
+target_include_directories(bench_dostep PRIVATE ${FMI_HEADERS_DIR} fmu_src/core)
 target_link_libraries(bench_dostep PRIVATE ${CMAKE_DL_LIBS})
 add_custom_target(bench
   COMMAND bench_dostep $<TARGET_FILE:ConstantForceDEA_fmi2> - 7
@@ -242,6 +255,6 @@ add_custom_target(bench
 # leak checker watch it.
 find_package(Threads REQUIRED)
 add_executable(fmi_stress tests/c/fmi_stress.c ${CMAKE_BINARY_DIR}/generated/ConstantForceDEA/token.c)
-target_include_directories(fmi_stress PRIVATE ${FMI_HEADERS_DIR} fmu_src)
+target_include_directories(fmi_stress PRIVATE ${FMI_HEADERS_DIR} fmu_src/core)
 target_link_libraries(fmi_stress PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
 add_test(NAME fmi_stress COMMAND fmi_stress $<TARGET_FILE:ConstantForceDEA_fmi2> -)
