@@ -71,8 +71,16 @@ SolverLimits core_solver_limits(const SolverParams *p);
 double core_clock_resolution(double t);
 
 /* ---- outputs.c */
+/* Where a state is evaluated: the trajectory, the instant, the state there
+ * in the interface's form and what it refers to (core_evaluation_point). */
+typedef struct {
+    ModelTrajectory tr;
+    double t;
+    double y[MODEL_NSTATES];
+    ModelReference ref;
+} EvalPoint;
+EvalPoint core_evaluation_point(const Model *m, const DynState *s);
 ModelTrajectory core_output_trajectory(const DynState *s, double *t);
-void core_me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref);
 void core_initial_state(const Model *m, int kind, const ModelInputs *in, double y[MODEL_NSTATES],
                         ModelReference *ref);
 int core_compute_outputs_checked(Instance *c, const DynState *s, ModelOutputs *out, SolverCounters *counters,

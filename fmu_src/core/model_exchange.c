@@ -40,23 +40,23 @@ InstStatus inst_get_states(Instance *c, const char *fn, double x[], size_t n)
 {
     if (!check_count(c, fn, n, MODEL_NSTATES, "continuous states")) return INST_ERROR;
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
-    ModelReference ref;
-    if (c->s.mode & MODE_RUNNING) core_me_view(&c->s, x, &ref);
-    else core_initial_state(&c->model, c->s.kind, &c->s.inputs, x, &ref);
+    const EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    memcpy(x, p.y, sizeof p.y);
     return INST_OK;
 }
 
-/* The point of Model Exchange now, checked: 0, or -1 with msg. */
-static int me_point(Instance *c, double y[MODEL_NSTATES], ModelReference *ref, ModelInputs *at)
+/* The point of Model Exchange now (core_evaluation_point), checked: 0, or
+ * -1 with msg. */
+static int me_point(Instance *c, EvalPoint *p)
 {
-    *at = model_inputs_at(&c->s.traj, c->s.time);
-    if (model_check_inputs(&c->model, at, c->msg, sizeof c->msg) != 0) return -1;
+    *p = core_evaluation_point(&c->model, &c->s);
+    const ModelInputs at = model_inputs_at(&p->tr, p->t);
+    if (model_check_inputs(&c->model, &at, c->msg, sizeof c->msg) != 0) return -1;
     for (int i = 0; i < MODEL_NSTATES; ++i)
-        if (!isfinite(c->s.y[i])) {
-            snprintf(c->msg, sizeof c->msg, "continuous state %d = %g is not finite", i, c->s.y[i]);
+        if (!isfinite(p->y[i])) {
+            snprintf(c->msg, sizeof c->msg, "continuous state %d = %g is not finite", i, p->y[i]);
             return -1;
         }
-    core_me_view(&c->s, y, ref);
     return 0;
 }
 
@@ -65,14 +65,12 @@ InstStatus inst_get_derivatives(Instance *c, const char *fn, double dx[], size_t
     core_me_settle_inputs(&c->s);
     if (!check_count(c, fn, n, MODEL_NSTATES, "derivatives")) return INST_ERROR;
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
-    double y[MODEL_NSTATES];
-    ModelReference ref;
-    ModelInputs at;
-    if (me_point(c, y, &ref, &at) != 0) {
+    EvalPoint p;
+    if (me_point(c, &p) != 0) {
         LOG_DISCARD(c, "%s at t = %s s: %s", fn, TXT_NUM(c->s.time), c->msg);
         return INST_DISCARD;
     }
-    model_rates(&c->model, &c->s.traj, c->s.time, &ref, y, dx);
+    model_rates(&c->model, &p.tr, p.t, &p.ref, p.y, dx);
     if (c->s.mode == MODE_CONTINUOUS) c->s.t_evaluated = fmax(c->s.t_evaluated, c->s.time);
     for (size_t i = 0; i < n; ++i)
         if (!isfinite(dx[i])) {
@@ -99,19 +97,14 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
     if (!check_count(c, fn, n, MODEL_NEVENT_INDICATORS, "event indicators")) return INST_ERROR;
 #if MODEL_NEVENT_INDICATORS > 0
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
-    double y[MODEL_NSTATES], g[MODEL_NROOTS];
-    ModelReference ref;
-    ModelInputs at;
-    if (c->s.mode & MODE_RUNNING) {
-        if (me_point(c, y, &ref, &at) != 0) {
-            LOG_DISCARD(c, "%s at t = %s s: %s", fn, TXT_NUM(c->s.time), c->msg);
-            return INST_DISCARD;
-        }
-    } else {
-        core_initial_state(&c->model, c->s.kind, &c->s.inputs, y, &ref);
+    double g[MODEL_NROOTS];
+    EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    if ((c->s.mode & MODE_RUNNING) && me_point(c, &p) != 0) {
+        LOG_DISCARD(c, "%s at t = %s s: %s", fn, TXT_NUM(c->s.time), c->msg);
+        return INST_DISCARD;
     }
     /* the event indicators are the model's event roots */
-    model_roots(&c->model, &c->s.traj, c->s.time, &ref, y, g);
+    model_roots(&c->model, &p.tr, p.t, &p.ref, p.y, g);
     for (size_t i = 0; i < n; ++i) {
         z[i] = g[i];
         if (!isfinite(z[i])) {
@@ -143,19 +136,19 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
     *next_time_defined = 0;
     *next_time = 0.0;
     if (core_ensure_model(c, "update of the discrete states") != INST_OK) return INST_ERROR;
-    double y[MODEL_NSTATES];
-    ModelReference ref;
-    core_me_view(&c->s, y, &ref);
+    EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    double *y = p.y;
+    ModelReference ref = p.ref;
     /* the model's own event (the environment located an event indicator's
      * crossing, or the inputs jumped): impacts, contacts */
-    if (model_event(&c->model, &c->s.traj, c->s.time, c->s.rtol, y, &ref))
+    if (model_event(&c->model, &p.tr, p.t, c->s.rtol, y, &ref))
         LOG_EVENT(c, "t = %s s: an event of the model", TXT_NUM(c->s.time));
     /* only a change of the values is reported (FMI 2.0.4, 3.2.2: true when
      * nothing changed may loop for ever); after an input jump the values are
      * the same and masters restart at the event itself (fmpy does) */
-    *states_changed = memcmp(y, c->s.y, sizeof y) != 0;
+    *states_changed = memcmp(y, c->s.y, sizeof p.y) != 0;
     c->s.input_jump = 0;
-    memcpy(c->s.y, y, sizeof y);
+    memcpy(c->s.y, y, sizeof p.y);
     c->s.ref = ref;
     c->s.outputs_dirty = 1;
     if (core_update_outputs(c, "update of the discrete states") != INST_OK) return INST_OK;

@@ -29,7 +29,7 @@ ModelTrajectory core_output_trajectory(const DynState *s, double *t)
  * it depends on no input, so inputs set at any instant are used as they are
  * and nothing is ever re-expressed; the reference only follows the inputs
  * (the position the capacitance is evaluated at). */
-void core_me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
+static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
 {
     const ModelInputs now = model_inputs_at(&s->traj, s->time);
     memcpy(y, s->y, sizeof s->y);
@@ -49,6 +49,32 @@ void core_initial_state(const Model *m, int kind, const ModelInputs *in, double 
         *ref = physical;
         model_reference_follow(ref, in);
     }
+}
+
+/* The point a state is evaluated at, chosen here for every use (its
+ * outputs, the locals, the directional derivatives): the trajectory and
+ * instant of core_output_trajectory, and the state there with what it
+ * refers to, in the interface's form.  Before initialisation, the initial
+ * state at the inputs; Model Exchange, the environment's physical state, its
+ * reference following the inputs (core_me_view); Co-Simulation, the
+ * solver's state re-expressed at the point (the identity after a step, whose
+ * reference is already its end's; a new reference once inputs are set). */
+EvalPoint core_evaluation_point(const Model *m, const DynState *s)
+{
+    EvalPoint p;
+    p.tr = core_output_trajectory(s, &p.t);
+    if (s->mode & (MODE_INSTANTIATED | MODE_INIT)) {
+        core_initial_state(m, s->kind, &s->inputs, p.y, &p.ref);
+    } else if (s->kind == KIND_MODEL_EXCHANGE) {
+        me_view(s, p.y, &p.ref);
+    } else {
+        memcpy(p.y, s->y, sizeof p.y);
+        p.ref = s->ref;
+        const ModelInputs at = model_inputs_at(&p.tr, p.t);
+        model_reference_follow(&p.ref, &at);
+        model_rebase(m, p.y, &s->ref, &p.ref);
+    }
+    return p;
 }
 
 /* Every field of ModelOutputs is a Real output of the model, so that the
@@ -104,18 +130,9 @@ int core_compute_outputs_checked(Instance *c, const DynState *s, ModelOutputs *o
     ModelInputs at = model_inputs_at(&tr, t);
     model_inputs_as_set(&at, &s->inputs);
     if (!inputs_checked && model_check_inputs(&c->model, &at, msg, len) != 0) return -1;
-    double y0[MODEL_NSTATES];
-    const double *y = s->y;
-    ModelReference ref = s->ref;
+    const EvalPoint p = core_evaluation_point(&c->model, s);
     ModelOutputs o = s->outputs;
-    if (s->mode & (MODE_INSTANTIATED | MODE_INIT)) {
-        core_initial_state(&c->model, s->kind, &s->inputs, y0, &ref);
-        y = y0;
-    } else if (s->kind == KIND_MODEL_EXCHANGE) {
-        core_me_view(s, y0, &ref);
-        y = y0;
-    }
-    model_outputs(&c->model, &tr, t, &s->inputs, &ref, y, &o);
+    model_outputs(&c->model, &p.tr, p.t, &s->inputs, &p.ref, p.y, &o);
     if (outputs_finite(&o, &at, msg, len) != 0) return -1;
     *out = o;
     if (c->solver) {

@@ -39,25 +39,15 @@ InstStatus inst_directional_derivative(Instance *c, const char *fn, const unsign
     const int me = c->s.kind == KIND_MODEL_EXCHANGE;
     /* the point: where the outputs are evaluated, the state as the model
      * sees it there */
-    double t;
-    const ModelTrajectory tr = core_output_trajectory(&c->s, &t);
-    double y[MODEL_NSTATES];
-    ModelReference ref;
-    ModelInputs at = model_inputs_at(&tr, t);
+    EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    const ModelTrajectory tr = p.tr;
+    const double t = p.t;
+    double *y = p.y;
+    const ModelReference ref = p.ref;
+    const ModelInputs at = model_inputs_at(&tr, t);
     if (model_check_inputs(&c->model, &at, c->msg, sizeof c->msg) != 0) {
         LOG_ERR(c, "%s: the inputs are outside the model's domain: %s", fn, c->msg);
         return INST_ERROR;
-    }
-    if (c->s.mode & (MODE_INSTANTIATED | MODE_INIT)) {
-        core_initial_state(&c->model, c->s.kind, &c->s.inputs, y, &ref);
-    } else if (me) {
-        core_me_view(&c->s, y, &ref);
-    } else {
-        /* Co-Simulation: the solver's state re-expressed at the point */
-        memcpy(y, c->s.y, sizeof y);
-        ref = c->s.ref;
-        model_reference_follow(&ref, &at);
-        model_rebase(&c->model, y, &c->s.ref, &ref);
     }
     ModelOutputPartials dout;
     double J[MODEL_NSTATES][MODEL_NSTATES], Jin[MODEL_NSTATES][MODEL_NINPUTS];

@@ -14,24 +14,16 @@
 static int local_value(Instance *c, const VarInfo *v, double *value)
 {
     core_me_settle_inputs(&c->s);
-    double y[MODEL_NSTATES];
-    ModelReference ref;
-    double t;
-    const ModelTrajectory tr = core_output_trajectory(&c->s, &t);
+    EvalPoint p = core_evaluation_point(&c->model, &c->s);
     if (c->s.mode & (MODE_INSTANTIATED | MODE_INIT)) {
-        const ModelInputs at = model_inputs_at(&tr, t);
+        /* the initial state holds only for inputs inside the domain */
+        const ModelInputs at = model_inputs_at(&p.tr, p.t);
         if (model_check_inputs(&c->model, &at, c->msg, sizeof c->msg) != 0) return -1;
-        core_initial_state(&c->model, c->s.kind, &c->s.inputs, y, &ref);
-    } else if (c->s.kind == KIND_MODEL_EXCHANGE) {
-        core_me_view(&c->s, y, &ref);
-    } else {
-        /* Co-Simulation: the solver's state re-expressed at the output point */
-        memcpy(y, c->s.y, sizeof y);
-        ref = c->s.ref;
-        const ModelInputs at = model_inputs_at(&tr, t);
-        model_reference_follow(&ref, &at);
-        model_rebase(&c->model, y, &c->s.ref, &ref);
     }
+    const ModelTrajectory tr = p.tr;
+    const double t = p.t;
+    double *y = p.y;
+    ModelReference ref = p.ref;
     /* the states as the table declares them: physical in every interface */
     const ModelReference physical = model_physical_reference(&ref);
     model_rebase(&c->model, y, &ref, &physical);
