@@ -56,7 +56,7 @@ void core_initial_state(const Model *m, int kind, const ModelInputs *in, double 
  * instant of core_output_trajectory, and the state there with what it
  * refers to, in the interface's form.  Before initialisation, the initial
  * state at the inputs; Model Exchange, the environment's physical state, its
- * reference following the inputs (core_me_view); Co-Simulation, the
+ * reference following the inputs (me_view); Co-Simulation, the
  * solver's state re-expressed at the point (the identity after a step, whose
  * reference is already its end's; a new reference once inputs are set). */
 EvalPoint core_evaluation_point(const Model *m, const DynState *s)
