@@ -18,7 +18,6 @@ from __future__ import annotations
 from typing import Any, Sequence
 
 import numpy as np
-from scipy.optimize import brentq
 
 from deasim.actuator import Actuator, Result
 from deasim.load import ForceProfile, LoadActuator
@@ -46,6 +45,7 @@ def quasi_static_force(V: float, x: float, params: dict[str, Any], pos: Actuator
 def equilibrium(V: float, force_of_x: Any, params: dict[str, Any], lo: float, hi: float) -> float:
     """Where F_a of the relaxed film (quasi-static curve) equals the load's outward force."""
     with Actuator(tolerance=1e-9) as pos:
+        from scipy.optimize import brentq  # lazily: `deasim --help` need not load scipy.optimize
         return brentq(lambda x: quasi_static_force(V, x, params, pos) - force_of_x(x), lo, hi, xtol=1e-10)
 
 
@@ -185,6 +185,7 @@ def position_control(act: LoadActuator, x_set: float = 25 * MM, F0: float = 1.5,
     with act.overridden({"load.F0": F0, "load.c": c, "x_start": x_set}):
         film = film_params(act)
         with Actuator(tolerance=1e-9) as pos:
+            from scipy.optimize import brentq  # lazily: `deasim --help` need not load scipy.optimize
             V0 = brentq(lambda V: quasi_static_force(V, x_set, film, pos) - F0, 0.0, V_max, xtol=1e-6)
         load = ForceProfile(0.0)
         for t, F in steps:
