@@ -202,8 +202,8 @@ test)
         "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider -k "not self_contained and not validates_has_every" \
         tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
         tests/python/test_call_sequences.py tests/python/test_instances.py tests/python/test_never_nan.py \
-        tests/python/test_every_interface.py tests/python/test_interfaces.py tests/python/test_load_fmu.py \
-        tests/python/test_call_table.py tests/python/test_bounded_work.py
+        tests/python/test_one_core_four_interfaces.py tests/python/test_load_fmu.py \
+        tests/python/test_call_table.py tests/python/test_bounded_work.py tests/python/test_stepping_past_the_step_end.py
     ;;
 test-fast)
     # the edit loop: the C unit tests and the unit-level FMI tests (the standard's
@@ -214,7 +214,7 @@ test-fast)
     "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider -k "not random_call_sequences and not self_contained" \
         tests/python/test_call_table.py tests/python/test_fmu_package.py tests/python/test_bad_inputs.py \
         tests/python/test_fmi_behaviour.py tests/python/test_profiles.py tests/python/test_seed_equations.py \
-        tests/python/test_twin.py tests/python/test_every_interface.py tests/python/test_accuracy.py \
+        tests/python/test_twin.py tests/python/test_accuracy.py \
         tests/python/test_platforms.py
     ;;
 bench)

@@ -27,6 +27,7 @@ int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs
      * rounding and, for x and v, up to what the platform moves in one tick of
      * the FMU's clock (the trajectory runs on the clock, a master's profile on
      * its own times) */
+    if (!(isfinite(given->x) && isfinite(given->v))) return 0; /* never "continues": the step refuses it */
     const DeaTrajectory p = trajectory(tr);
     const double tau = t - p.t0;
     const double x_now = dea_trajectory_position(&p, t), v_now = dea_trajectory_velocity(&p, t);

@@ -39,6 +39,9 @@
 static inline double model_rounding(double magnitude) { return MODEL_CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
 static inline int model_same_up_to_rounding(double a, double b)
 {
+    /* an infinite value is within any multiple of its own rounding of
+     * anything: only finite values can be the same up to rounding */
+    if (!(isfinite(a) && isfinite(b))) return a == b;
     return fabs(a - b) <= model_rounding(fmax(fabs(a), fabs(b)));
 }
 

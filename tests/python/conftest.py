@@ -18,7 +18,7 @@ from deasim.resources import default_fmu_path  # noqa: E402
 def pytest_configure(config) -> None:
     """deasim's own instances report what the FMU logs to the same collector."""
     import deasim.fmu
-    from fmi_interfaces import WITHOUT_REASON, empty_reason
+    from fmi_driver import WITHOUT_REASON, empty_reason
 
     logged = deasim.fmu.CoSimInstance._log3
 
@@ -33,8 +33,8 @@ def pytest_configure(config) -> None:
 @pytest.fixture(autouse=True)
 def every_message_gives_its_reason():
     """No message the FMU logs during a test ends at a colon: each says why
-    (fmi_interfaces.WITHOUT_REASON collects them from every driver)."""
-    from fmi_interfaces import WITHOUT_REASON
+    (fmi_driver.WITHOUT_REASON collects them from every driver)."""
+    from fmi_driver import WITHOUT_REASON
 
     before = len(WITHOUT_REASON)
     yield

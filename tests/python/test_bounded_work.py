@@ -39,7 +39,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from deasim.resources import default_fmu_path
-from fmi_interfaces import DISCARD, ERROR, OK, WARNING, Driver
+from fmi_driver import DISCARD, ERROR, OK, WARNING, Driver
 from hypothesis_profiles import examples
 
 DATA = default_fmu_path().parent

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from fmi_interfaces import ERROR, OK, WARNING, Driver, EventInfo2
+from fmi_driver import ERROR, OK, WARNING, Driver, EventInfo2
 from deasim.resources import default_fmu_path
 
 FMU_PATH = default_fmu_path()

@@ -136,7 +136,7 @@ def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_roo
     inputs = {v.get("name") for v in variables if v.get("causality") == "input"}
     deps = {}
     for u in xml_root.find("ModelStructure/Outputs"):
-        # the inputs an output depends on (Model Exchange adds the states, checked in test_interfaces.py)
+        # the inputs an output depends on (Model Exchange adds the states, checked in test_one_core_four_interfaces.py)
         deps[name_of[int(u.get("index"))]] = {name_of[int(i)] for i in u.get("dependencies", "").split()} & inputs
     assert list(deps) == outputs
     # q: the charge is a state in every interface (Model Exchange's state.q,

@@ -3,8 +3,6 @@ solver failure."""
 
 from __future__ import annotations
 
-import threading
-
 import numpy as np
 from hypothesis import given, settings
 
@@ -20,53 +18,6 @@ NAMES = ["F_a", "F_f", "q", "i_B", "F_ve", "E_B", "W_em"]
 def profile(k: int, V: float) -> dict[str, float]:
     t = 0.01 * k
     return {"x": 0.015 + 1e-3 * t, "v": 1e-3, "a": 0.0, "V_B": V if k >= 3 else 0.0}
-
-
-def solo(V: float, n: int = 400, h: float = 0.01) -> list[list[float]]:
-    f = RawFMU(default_fmu_path())
-    try:
-        assert f.init(inputs={"x": 0.015}) == OK
-        rows = []
-        for k in range(n):
-            f.set_real(profile(k, V))
-            assert f.step(k * h, h) in (OK, WARNING)
-            rows.append(f.get_real(NAMES))
-        return rows
-    finally:
-        f.free()
-
-
-def test_two_instances_in_lockstep_give_their_solo_results():
-    a, b = RawFMU(default_fmu_path(), "a"), RawFMU(default_fmu_path(), "b")
-    try:
-        assert a.init(inputs={"x": 0.015}) == OK and b.init(inputs={"x": 0.015}) == OK
-        ra, rb = [], []
-        for k in range(400):
-            a.set_real(profile(k, 4000.0))
-            b.set_real(profile(k, 1500.0))
-            assert a.step(k * 0.01, 0.01) in (OK, WARNING) and b.step(k * 0.01, 0.01) in (OK, WARNING)
-            ra.append(a.get_real(NAMES))
-            rb.append(b.get_real(NAMES))
-    finally:
-        a.free()
-        b.free()
-    assert ra == solo(4000.0) and rb == solo(1500.0)
-    assert ra != rb
-
-
-def test_two_instances_in_two_threads_give_their_solo_results():
-    expected = {4000.0: solo(4000.0, 3000), 1500.0: solo(1500.0, 3000)}
-    got: dict[float, list] = {}
-
-    def work(V: float) -> None:
-        got[V] = solo(V, 3000)
-
-    threads = [threading.Thread(target=work, args=(V,)) for V in expected]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    assert got == expected
 
 
 @settings(max_examples=examples(25))

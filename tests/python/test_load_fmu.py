@@ -19,7 +19,7 @@ from scipy.optimize import brentq, curve_fit
 from deasim.load import ForceProfile, LoadActuator
 from deasim.model_exchange import InputPoint, run_model_exchange
 from deasim.profiles import VoltageProfile
-from fmi_interfaces import INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for, value_of
+from fmi_driver import INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for, value_of
 
 LOAD_ONLY = ("x_start", "load.m", "load.k", "load.x0", "load.c", "load.F0", "stop.x_min", "stop.x_max", "stop.e")
 FILM_OUTPUTS = ("F_a", "F_f", "F_ve", "F_em", "F_s", "q", "V_DE", "i_B", "C_DE", "lambda", "E_field")

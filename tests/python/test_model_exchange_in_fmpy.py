@@ -46,8 +46,8 @@ from fmpy import simulate_fmu
 
 from deasim.profiles import MotionProfile, VoltageProfile
 from deasim.scenarios import ramp_hold_motion, work_cycle_profiles
-from fmi_interfaces import OK, Driver, fmu_for
-from test_interfaces import random_acceleration
+from fmi_driver import OK, Driver, fmu_for
+from test_one_core_four_interfaces import random_acceleration
 
 MM = 1e-3
 ROW = 1e-3  # the tables' sampling interval

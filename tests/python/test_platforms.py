@@ -94,7 +94,7 @@ def exported_and_needed(binary: Path) -> tuple[set[str], set[str]]:
 @pytest.mark.parametrize("v", [2, 3])
 def test_each_binary_exports_its_standard_and_needs_only_the_system(model, v, tmp_path):
     from test_fmu_package import FMI2_FUNCTIONS
-    from test_interfaces import FMI3_FUNCTIONS
+    from test_one_core_four_interfaces import FMI3_FUNCTIONS
 
     want = set(FMI2_FUNCTIONS if v == 2 else FMI3_FUNCTIONS)
     for platform in PLATFORMS[v]:

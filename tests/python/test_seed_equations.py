@@ -12,7 +12,7 @@ import pytest
 
 from deasim import seed_equations as eq
 from deasim.resources import default_parameters
-from fmi_interfaces import OK, Driver
+from fmi_driver import OK, Driver
 
 P = default_parameters()
 XS = np.linspace(0.013, 0.037, 9)

@@ -11,7 +11,7 @@ Shown here:
   interpolated state: bit for bit what restoring that state restarts from;
 - the results do not depend on whether the master declares a stop time.
 Discard, state round trips, serialization and early return keep their own
-tests (test_every_interface.py, test_instances.py, test_bounded_work.py).
+tests (test_fmi_behaviour.py, test_instances.py, test_bounded_work.py).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fmi_interfaces import OK, Driver
+from fmi_driver import OK, Driver
 from deasim import Actuator, MotionProfile, VoltageProfile
 from deasim.scenarios import MM, ramp_hold_motion, work_cycle_profiles
 

@@ -19,7 +19,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from deasim import Actuator, MotionProfile, VoltageProfile
-from fmi_interfaces import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for,
+from fmi_driver import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for,
                             value_of)
 from deasim.resources import default_parameters
 
