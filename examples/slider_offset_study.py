@@ -8,8 +8,9 @@ stiffnesses from the same exact linear program as `deasim design`; the
 linkage (r_c, r_r, r_s0, e) from differential evolution and a polish.
 With e = 0 the joint basis equals the seed's eq. (38) (checked first).
 
-Run: .venv/bin/python examples/slider_offset_study.py"""
-import math, time, numpy as np
+Run: .venv/bin/python examples/slider_offset_study.py
+(DEASIM_EXAMPLE_MAXITER=N shortens the global search; the tests run it with 4.)"""
+import math, os, time, numpy as np
 from scipy.optimize import differential_evolution, minimize
 from deasim import Actuator
 from deasim.frame_design import film_force_along_cycle, best_stiffness, stiffness_basis, REACH_MARGIN
@@ -63,7 +64,8 @@ TARGET = 1.55
 for with_e in (True,):
     bounds = [(1e-3, 0.06), (1e-3, 0.06), (0.02, 0.98)] + ([(-0.03, 0.03)] if with_e else [])
     t = time.time()
-    de = differential_evolution(obj, bounds, args=(with_e,), seed=1, maxiter=60, popsize=15, tol=1e-8, polish=False, init="sobol")
+    maxiter = int(os.environ.get("DEASIM_EXAMPLE_MAXITER", "60"))
+    de = differential_evolution(obj, bounds, args=(with_e,), seed=1, maxiter=maxiter, popsize=15, tol=1e-8, polish=False, init="sobol")
     pol = minimize(obj, de.x, args=(with_e,), method="Nelder-Mead", options={"xatol": 1e-7, "fatol": 1e-7, "maxiter": 2000})
     best = min((de.fun, de.x), (pol.fun, pol.x), key=lambda p: p[0])
     z = best[1]

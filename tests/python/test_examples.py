@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -47,8 +48,9 @@ def test_the_slider_offset_study_runs_and_checks_itself_against_eq_38():
     the offset basis at e = 0 equals the seed's eq. (38)."""
     import re
 
+    # shortened: 4 generations of the global search instead of 60 (the checks are the same)
     r = subprocess.run([sys.executable, str(EXAMPLES / "slider_offset_study.py")], capture_output=True, text=True,
-                       timeout=600)
+                       timeout=600, env={**os.environ, "DEASIM_EXAMPLE_MAXITER": "4"})
     assert r.returncode == 0, r.stdout + r.stderr
     check = float(re.search(r"e=0 check (\S+)", r.stdout).group(1))
     assert check < 1e-8, r.stdout

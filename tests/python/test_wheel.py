@@ -2,7 +2,7 @@
 FMU the build makes, the C benchmark driver, the default parameters and the
 references as package data), and an install into a fresh venv outside the
 repository, dependencies from the registry, used from an empty folder:
-`deasim run work-cycle`, `deasim demo`, a script with Actuator and one with
+`deasim run work-cycle`, a script with Actuator and one with
 LoadActuator, the FMU override and its errors, and `deasim sweep` naming the
 extra it needs."""
 
@@ -88,9 +88,7 @@ def test_the_wheel_installs_in_a_fresh_venv_and_works_from_an_empty_folder(tmp_p
     r = run(str(deasim), "run", "work-cycle", "--out", "out/", "--quiet")
     assert r.returncode == 0, r.stderr
     assert (work / "out" / "work-cycle.csv").stat().st_size > 0 and list((work / "out").glob("work-cycle*.png"))
-    r = run(str(deasim), "demo")
-    assert r.returncode == 0, r.stderr
-    assert "claims hold" in r.stdout and list((work / "out" / "demo").glob("*.png"))
+    # (the demo's claims are checked once, from the repository: test_seed_claims.py's C4)
     r = run(str(py), "-c", SCRIPT)
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("F_a") and (work / "script.png").stat().st_size > 10_000
