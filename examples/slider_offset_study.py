@@ -13,8 +13,8 @@ Run: .venv/bin/python examples/slider_offset_study.py
 import math, os, time, numpy as np
 from scipy.optimize import differential_evolution, minimize
 from deasim import Actuator
-from deasim.frame_design import film_force_along_cycle, best_stiffness, stiffness_basis, REACH_MARGIN
-from deasim.scenarios import MM, phase
+from deasim.tools.frame_design import film_force_along_cycle, best_stiffness, stiffness_basis, REACH_MARGIN
+from deasim.experiments.scenarios import MM, phase
 
 def angles(r_c, r_r, e, x):
     d = np.hypot(x, e); phi = np.arctan2(e, x)

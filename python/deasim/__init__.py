@@ -1,9 +1,9 @@
 """deasim: drive the ConstantForceDEA FMU (constant-force dielectric elastomer
 actuator) through fmpy, with motion and voltage profiles as data."""
 
-from deasim.actuator import Actuator, FMUError, Result
-from deasim.resources import default_fmu_path, default_parameters_path
-from deasim.profiles import MotionProfile, VoltageProfile
+from deasim.runtime.actuator import Actuator, FMUError, Result
+from deasim.runtime.resources import default_fmu_path, default_parameters_path
+from deasim.runtime.profiles import MotionProfile, VoltageProfile
 
 __all__ = [
     "Actuator",

@@ -18,8 +18,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from deasim.actuator import Actuator, FMUError, load_parameters
-from deasim.scenarios import MM, SCENARIOS, ScenarioOutput, phase
+from deasim.runtime.actuator import Actuator, FMUError, load_parameters
+from deasim.experiments.scenarios import MM, SCENARIOS, ScenarioOutput, phase
 
 
 class UsageError(Exception):
@@ -51,7 +51,7 @@ def command_params(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def make_load_actuator(args: argparse.Namespace) -> Any:
-    from deasim.load import LoadActuator
+    from deasim.runtime.load import LoadActuator
 
     return LoadActuator(getattr(args, "load_fmu", None), params=command_params(args), fmi=getattr(args, "fmi", None))
 
@@ -83,7 +83,7 @@ def format_summary(summary: dict[str, Any], indent: int = 2) -> str:
 
 
 def all_scenarios() -> dict[str, Any]:
-    from deasim.load_scenarios import LOAD_SCENARIOS
+    from deasim.experiments.load_scenarios import LOAD_SCENARIOS
 
     return {**SCENARIOS, **LOAD_SCENARIOS}
 
@@ -134,7 +134,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    from deasim.paper import all_claims, summary_lines
+    from deasim.experiments.paper import all_claims, summary_lines
 
     out = Path(args.out)
     with make_actuator(args) as act:
@@ -160,7 +160,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
-    from deasim.paper import summary_lines, write_paper
+    from deasim.experiments.paper import summary_lines, write_paper
 
     with make_actuator(args) as act:
         page, claims = write_paper(args.out, act, progress=not args.quiet)
@@ -171,7 +171,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 
 def cmd_reference(args: argparse.Namespace) -> int:
-    from deasim.reference import REFERENCE_DIR, REL_TOL, check_all
+    from deasim.experiments.reference import REFERENCE_DIR, REL_TOL, check_all
 
     names = args.names or list(SCENARIOS)
     for n in names:
@@ -197,7 +197,7 @@ def cmd_reference(args: argparse.Namespace) -> int:
 
 
 def cmd_crosscheck(args: argparse.Namespace) -> int:
-    from deasim.reference import write_crosscheck
+    from deasim.experiments.reference import write_crosscheck
 
     folder = write_crosscheck(args.dir, dt=args.step)
     print(f"cross-check folder written: {folder.resolve()}")
@@ -207,8 +207,8 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
 
 
 def cmd_design(args: argparse.Namespace) -> int:
-    from deasim.figures import design_figures
-    from deasim.frame_design import band_against_speed, design_frame
+    from deasim.experiments.figures import design_figures
+    from deasim.tools.frame_design import band_against_speed, design_frame
 
     if args.state not in ("on", "off"):
         raise UsageError(f"--state {args.state!r}: allowed values are on and off")
@@ -254,7 +254,7 @@ def cmd_design(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from deasim.sweep import describe, require_dask, sweep
+    from deasim.tools.sweep import describe, require_dask, sweep
 
     try:
         require_dask()
@@ -266,7 +266,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     where = f"the scheduler at {args.scheduler}" if args.scheduler else \
         f"a local Dask cluster of {args.workers or os.cpu_count()} worker processes"
     print(f"sweep {args.spec} on {where}")
-    from deasim.sweep import Spec
+    from deasim.tools.sweep import Spec
 
     spec = Spec.load(args.spec)
     rows, wall = sweep(args.spec, args.out, args.scheduler, args.workers, args.fmu, progress=not args.quiet)
@@ -284,7 +284,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_fit(args: argparse.Namespace) -> int:
-    from deasim.fit import FILM_KEYS, Measurement, fit_figures, fit_film
+    from deasim.tools.fit import FILM_KEYS, Measurement, fit_figures, fit_film
 
     fixed: dict[str, Any] = {}
     for p in args.param or []:
@@ -317,7 +317,7 @@ def cmd_fit(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from deasim.bench import main as bench_main
+    from deasim.tools.bench import main as bench_main
 
     return bench_main(args)
 

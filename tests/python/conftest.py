@@ -12,22 +12,22 @@ sys.path.insert(0, str(Path(__file__).parent))
 from fmi_driver import RawFMU  # noqa: E402
 import hypothesis_profiles  # noqa: E402,F401  (the ci or explore profile)
 
-from deasim.resources import default_fmu_path  # noqa: E402
+from deasim.runtime.resources import default_fmu_path  # noqa: E402
 
 
 def pytest_configure(config) -> None:
     """deasim's own instances report what the FMU logs to the same collector."""
-    import deasim.fmu
+    import deasim.runtime.fmu
     from fmi_driver import WITHOUT_REASON, empty_reason
 
-    logged = deasim.fmu.CoSimInstance._log3
+    logged = deasim.runtime.fmu.CoSimInstance._log3
 
     def checked(self, env, status, category, message):  # type: ignore[no-untyped-def]
         logged(self, env, status, category, message)
         if empty_reason(self.messages[-1][2]):
             WITHOUT_REASON.append(self.messages[-1][2])
 
-    deasim.fmu.CoSimInstance._log3 = checked
+    deasim.runtime.fmu.CoSimInstance._log3 = checked
 
 
 @pytest.fixture(autouse=True)
@@ -52,7 +52,7 @@ def fmu_path() -> Path:
 @pytest.fixture(scope="session")
 def load_fmu_path() -> Path:
     """ConstantForceDEA_Load.fmu ($DEASIM_LOAD_FMU, or the packaged one)."""
-    from deasim.resources import LOAD_MODEL, fmu_path as find
+    from deasim.runtime.resources import LOAD_MODEL, fmu_path as find
 
     return find(model=LOAD_MODEL)
 

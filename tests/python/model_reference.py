@@ -1,4 +1,4 @@
-"""The tests' side of each comparison with the FMU: deasim.seed_equations
+"""The tests' side of each comparison with the FMU: deasim.experiments.seed_equations
 (the one independent Python formulation of the seed's equations, written
 from the paper and seed-notes, not from the C code) at the contract's
 default parameters, any of them overridden per call."""
@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from deasim import seed_equations as eq
-from deasim.resources import default_parameters
+from deasim.experiments import seed_equations as eq
+from deasim.runtime.resources import default_parameters
 
 EPS0 = eq.EPS0
 PARAMS = default_parameters()

@@ -8,7 +8,7 @@ import pytest
 
 import model_reference as ref
 from deasim import Actuator, MotionProfile, VoltageProfile
-from deasim.scenarios import work_cycle_profiles
+from deasim.experiments.scenarios import work_cycle_profiles
 
 TOL = 1e-9
 ACC = 1e-6  # of the output's range

@@ -38,7 +38,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 from fmi_driver import DISCARD, ERROR, OK, WARNING, Driver
 from hypothesis_profiles import examples
 

@@ -15,7 +15,7 @@ from hypothesis_profiles import examples
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 from fmi_driver import DISCARD, ERROR, OK, WARNING, RawFMU
 
 OUTPUTS = ["F_a", "F_f", "F_ve", "F_em", "F_s", "q", "V_DE", "i_B", "C_DE", "E_field", "E_B", "W_em"]

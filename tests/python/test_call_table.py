@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 
 from fmi_driver import ERROR, OK, WARNING, Driver, EventInfo2
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 
 FMU_PATH = default_fmu_path()
 

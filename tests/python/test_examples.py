@@ -35,7 +35,7 @@ def test_the_sweep_example_runs_every_sample_on_the_designed_frame(tmp_path):
 
 def test_the_designed_frame_example_is_the_default_films_flat_thrust_design():
     from deasim import Actuator
-    from deasim.scenarios import thrust
+    from deasim.experiments.scenarios import thrust
 
     values = json.loads((EXAMPLES / "frame-designed.json").read_text())["values"]
     with Actuator(**values) as act:

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from deasim import Actuator
-from deasim.fit import FILM_KEYS, Measurement, from_z, profiles_of, to_z
-from deasim.profiles import VoltageProfile
-from deasim.scenarios import MM, ramp_hold_motion
+from deasim.tools.fit import FILM_KEYS, Measurement, from_z, profiles_of, to_z
+from deasim.runtime.profiles import VoltageProfile
+from deasim.experiments.scenarios import MM, ramp_hold_motion
 
 TRUE = {"ogden.mu1": 90000.0, "ogden.alpha1": 1.9, "ogden.mu2": 10.0, "ogden.alpha2": 6.2,
         "prony.c1": 0.35, "prony.nu1": 1.0, "prony.c2": 0.42, "prony.nu2": 0.1}
@@ -104,7 +104,7 @@ def test_fitted_json_is_a_parameters_file_with_errors_and_correlation(acceptance
 def test_with_voltage_and_current_the_electrical_constants_are_fitted_too(fmu_path):
     """Data at 4 kV with a current column: the Maxwell force is part of the model
     and eps_r, R_L (and R_E, weakly) are identified alongside the film."""
-    from deasim.fit import fit_film
+    from deasim.tools.fit import fit_film
 
     true_elec = {"film.eps_r": 4.0, "elec.R_E": 1e5, "elec.R_L": 5e10}
     rng = np.random.default_rng(5)
@@ -131,7 +131,7 @@ def test_a_refinement_start_runs_the_same_in_a_spawned_worker(fmu_path, start_me
     the same start gives in this process."""
     import multiprocessing as mp
 
-    from deasim.fit import Z_BOUNDS, RefineJob, to_z
+    from deasim.tools.fit import Z_BOUNDS, RefineJob, to_z
 
     motion = ramp_hold_motion(10 * MM, hold=2.0)
     t = np.arange(0.0, motion.end_time, 0.1)

@@ -23,7 +23,7 @@ from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
 import model_reference as ref
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 from fmi_driver import DISCARD, Driver, ERROR, INTERFACES, OK, RawFMU, WARNING
 
 FMU = default_fmu_path()

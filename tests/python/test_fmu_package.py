@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-from deasim.resources import default_parameters
+from deasim.runtime.resources import default_parameters
 
 CONTRACT_INPUTS = {"V_B": "V", "x": "m", "v": "m/s", "a": "m/s2"}
 CONTRACT_OUTPUTS = {"F_a": "N", "F_f": "N", "F_ve": "N", "F_em": "N", "F_s": "N", "q": "C", "V_DE": "V",

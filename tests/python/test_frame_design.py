@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 import model_reference as ref
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 from deasim import Actuator
-from deasim.frame_design import (bending_stress, coil_length_for, dimension_hinge, helical_hinge_stiffness,
+from deasim.tools.frame_design import (bending_stress, coil_length_for, dimension_hinge, helical_hinge_stiffness,
                                  reach, simulate_with_frame, stiffness_basis, thrust_band)
-from deasim.scenarios import MM
+from deasim.experiments.scenarios import MM
 from fmi_driver import OK, RawFMU
 
 

@@ -13,9 +13,9 @@ from fmpy.util import read_csv
 
 from deasim import Actuator, FMUError, MotionProfile, VoltageProfile
 from deasim.cli import main as cli_main
-from deasim.resources import default_parameters_path
-from deasim.reference import REFERENCE_DIR, check_all, read_reference, write_crosscheck
-from deasim.scenarios import MM, SCENARIOS, band_over, work_cycle_profiles
+from deasim.runtime.resources import default_parameters_path
+from deasim.experiments.reference import REFERENCE_DIR, check_all, read_reference, write_crosscheck
+from deasim.experiments.scenarios import MM, SCENARIOS, band_over, work_cycle_profiles
 
 PARAMS = default_parameters_path()
 
@@ -173,7 +173,7 @@ def test_committed_reference_results_still_hold(act):
 
 
 def test_reference_comparison_catches_a_change(act):
-    from deasim.reference import compare, read_reference
+    from deasim.experiments.reference import compare, read_reference
 
     out = SCENARIOS["thrust"](act)
     ref = read_reference(REFERENCE_DIR / "thrust.csv")

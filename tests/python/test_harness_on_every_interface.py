@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from deasim import Actuator
-from deasim.resources import ENV_FMU, FMUNotFound, ForeignFMU, fmu_path, packaged_fmu
-from deasim.scenarios import work_cycle_profiles
+from deasim.runtime.resources import ENV_FMU, FMUNotFound, ForeignFMU, fmu_path, packaged_fmu
+from deasim.experiments.scenarios import work_cycle_profiles
 
 
 def worst_fraction(a, b) -> tuple[str, float]:

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from deasim import Actuator
-from deasim.profiles import communication_grid, evaluation_times
-from deasim.scenarios import work_cycle_profiles
+from deasim.runtime.profiles import communication_grid, evaluation_times
+from deasim.experiments.scenarios import work_cycle_profiles
 
 libcosimpy = pytest.importorskip("libcosimpy")
 from libcosimpy.CosimExecution import CosimExecution  # noqa: E402

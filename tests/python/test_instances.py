@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis_profiles import examples
 from hypothesis import strategies as st
 
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 from fmi_driver import DISCARD, OK, WARNING, RawFMU
 
 NAMES = ["F_a", "F_f", "q", "i_B", "F_ve", "E_B", "W_em"]

@@ -16,9 +16,9 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 from scipy.optimize import brentq, curve_fit
 
-from deasim.load import ForceProfile, LoadActuator
-from deasim.model_exchange import InputPoint, run_model_exchange
-from deasim.profiles import VoltageProfile
+from deasim.runtime.load import ForceProfile, LoadActuator
+from deasim.runtime.model_exchange import InputPoint, run_model_exchange
+from deasim.runtime.profiles import VoltageProfile
 from fmi_driver import INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for, value_of
 
 LOAD_ONLY = ("x_start", "load.m", "load.k", "load.x0", "load.c", "load.F0", "stop.x_min", "stop.x_max", "stop.e")

@@ -12,9 +12,9 @@ import sys
 import numpy as np
 import pytest
 
-from deasim.load import LoadActuator
-from deasim.load_scenarios import LOAD_SCENARIOS, blocked_force, free_stroke, lift, position_control
-from deasim.scenarios import MM
+from deasim.runtime.load import LoadActuator
+from deasim.experiments.load_scenarios import LOAD_SCENARIOS, blocked_force, free_stroke, lift, position_control
+from deasim.experiments.scenarios import MM
 
 
 @pytest.fixture(scope="module")
@@ -83,7 +83,7 @@ def test_the_controller_holds_the_set_point_within_its_limits(act):
 
 def test_cosimulation_with_a_second_fmu_converges_at_first_order(load_fmu_path):
     pytest.importorskip("libcosimpy")
-    from deasim.cosim import cosim
+    from deasim.tools.cosim import cosim
 
     out = cosim(steps=(5e-4, 1e-3, 2e-3, 1e-2))
     e = out.summary["errors"]

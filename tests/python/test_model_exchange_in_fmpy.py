@@ -44,8 +44,8 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from deasim.profiles import MotionProfile, VoltageProfile
-from deasim.scenarios import ramp_hold_motion, work_cycle_profiles
+from deasim.runtime.profiles import MotionProfile, VoltageProfile
+from deasim.experiments.scenarios import ramp_hold_motion, work_cycle_profiles
 from fmi_driver import OK, Driver, fmu_for
 from test_one_core_four_interfaces import random_acceleration
 

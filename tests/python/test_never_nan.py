@@ -19,10 +19,10 @@ from hypothesis_profiles import examples
 from hypothesis import strategies as st
 
 from deasim import MotionProfile, VoltageProfile
-from deasim.resources import default_fmu_path
-from deasim.scenarios import work_cycle_profiles
+from deasim.runtime.resources import default_fmu_path
+from deasim.experiments.scenarios import work_cycle_profiles
 from fmi_driver import DISCARD, ERROR, OK, WARNING, RawFMU
-from deasim.resources import default_parameters
+from deasim.runtime.resources import default_parameters
 
 PARAMS = default_parameters()
 FMU = default_fmu_path()

@@ -21,7 +21,7 @@ from fmpy.validation import validate_fmu
 from deasim import Actuator, MotionProfile, VoltageProfile
 from fmi_driver import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for,
                             value_of)
-from deasim.resources import default_parameters
+from deasim.runtime.resources import default_parameters
 
 PARAMS = default_parameters()
 MM = 1e-3

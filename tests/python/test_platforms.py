@@ -30,7 +30,7 @@ from pathlib import Path
 
 import pytest
 
-from deasim.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = default_fmu_path().parent

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from deasim.profiles import MotionProfile, VoltageProfile, communication_grid, evaluation_times
+from deasim.runtime.profiles import MotionProfile, VoltageProfile, communication_grid, evaluation_times
 
 
 def test_ramp_has_exact_constant_velocity_and_lands_on_target():

@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 from deasim import Actuator
-from deasim.claims import evaluate
-from deasim.scenarios import MM, SCENARIOS, ScenarioOutput
+from deasim.experiments.claims import evaluate
+from deasim.experiments.scenarios import MM, SCENARIOS, ScenarioOutput
 from fmi_driver import OK, RawFMU
 
 SPEEDS = (0.4, 0.8, 2.0, 5.0, 10.0)
@@ -126,7 +126,7 @@ def test_c3_deasim_design_finds_such_a_frame_from_scratch(fmu_path, tmp_path):
 def test_c4_the_default_work_cycle_runs_without_a_warning(fmu_path):
     """Through the raw FMI calls: initialisation at 6 kV and 14 mm returns
     fmi2OK, and no step of the 0.8 mm/s cycle with the default frame warns."""
-    from deasim.scenarios import work_cycle_profiles
+    from deasim.experiments.scenarios import work_cycle_profiles
 
     motion, volts, _ = work_cycle_profiles(0.8 * MM, 6000.0)
     f = RawFMU(fmu_path, logging_on=False)

@@ -1,4 +1,4 @@
-"""deasim.seed_equations, the one Python formulation of the seed's equations
+"""deasim.experiments.seed_equations, the one Python formulation of the seed's equations
 that the fit, the frame design, the twin and the tests use, against the FMU:
 the frame's force from eq. (29)'s betas, from the energy of its pin
 positions (virtual work) and from the FMU; the instantaneous film force
@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from deasim import seed_equations as eq
-from deasim.resources import default_parameters
+from deasim.experiments import seed_equations as eq
+from deasim.runtime.resources import default_parameters
 from fmi_driver import OK, Driver
 
 P = default_parameters()
@@ -50,10 +50,10 @@ def test_the_instantaneous_film_force_is_the_fmus_freshly_stretched_film(fmu_pat
 
 
 def test_one_vacuum_permittivity():
-    import deasim.fit
-    import deasim.frame_design
-    import deasim.twin
+    import deasim.tools.fit
+    import deasim.tools.frame_design
+    import deasim.experiments.twin
 
     assert eq.EPS0 == 8.8541878128e-12
-    for module in (deasim.fit, deasim.frame_design, deasim.twin):
+    for module in (deasim.tools.fit, deasim.tools.frame_design, deasim.experiments.twin):
         assert not hasattr(module, "EPS0"), module.__name__

@@ -21,7 +21,7 @@ import pytest
 
 from fmi_driver import OK, Driver
 from deasim import Actuator, MotionProfile, VoltageProfile
-from deasim.scenarios import MM, ramp_hold_motion, work_cycle_profiles
+from deasim.experiments.scenarios import MM, ramp_hold_motion, work_cycle_profiles
 
 OUTPUTS = ("F_a", "F_f", "F_ve", "F_em", "q", "V_DE", "i_B", "sigma_ve", "E_B", "E_RE", "E_RL", "W_em")
 TIGHT = 1e-12

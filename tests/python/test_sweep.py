@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from deasim.sweep import Spec, run_dask, run_serial, write_results
-from deasim.resources import default_parameters
+from deasim.tools.sweep import Spec, run_dask, run_serial, write_results
+from deasim.runtime.resources import default_parameters
 
 DEFAULTS = default_parameters()
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from deasim import Actuator, MotionProfile, VoltageProfile
-from deasim.profiles import communication_grid
-from deasim.resources import default_parameters
-from deasim.scenarios import work_cycle_profiles
-from deasim.twin import Twin
+from deasim.runtime.profiles import communication_grid
+from deasim.runtime.resources import default_parameters
+from deasim.experiments.scenarios import work_cycle_profiles
+from deasim.experiments.twin import Twin
 
 PARAMS = default_parameters()
 

@@ -52,7 +52,7 @@ def test_the_wheel_carries_every_fmu_and_the_defaults():
 SCRIPT = """
 import sys
 from deasim import Actuator, MotionProfile, VoltageProfile
-from deasim.load import LoadActuator
+from deasim.runtime.load import LoadActuator
 motion = MotionProfile(0.014).move(0.036, v_max=0.8e-3, accel=1.6e-3)
 with Actuator(**{"elec.R_E": 2e5}) as act:
     res = act.run(motion, VoltageProfile(0.0).set(0.0, 6000.0), dt=0.05)

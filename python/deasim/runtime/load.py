@@ -21,11 +21,11 @@ from typing import Any, Callable, Iterable, Sequence
 
 import numpy as np
 
-from deasim.actuator import Result
-from deasim.fmu import CoSimInstance
-from deasim.parameters import ParameterSet, ParamSource, load_parameters
-from deasim.profiles import VoltageProfile, communication_grid, evaluation_times
-from deasim.resources import LOAD_MODEL, fmu_path
+from deasim.runtime.actuator import Result
+from deasim.runtime.fmu import CoSimInstance
+from deasim.runtime.parameters import ParameterSet, ParamSource, load_parameters
+from deasim.runtime.profiles import VoltageProfile, communication_grid, evaluation_times
+from deasim.runtime.resources import LOAD_MODEL, fmu_path
 
 INPUTS = ("V_B", "F_ext")
 

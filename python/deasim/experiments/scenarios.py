@@ -27,9 +27,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from deasim.actuator import Actuator, Result
-from deasim.profiles import MotionProfile, VoltageProfile
-from deasim.scenario_base import MM, Scenario, ScenarioOutput
+from deasim.runtime.actuator import Actuator, Result
+from deasim.runtime.profiles import MotionProfile, VoltageProfile
+from deasim.experiments.scenario_base import MM, Scenario, ScenarioOutput
 
 __all__ = ["MM", "SCENARIOS", "Scenario", "ScenarioOutput"]
 

@@ -20,9 +20,9 @@ from typing import Callable
 
 import numpy as np
 
-from deasim.actuator import Actuator
-from deasim.claims import Claim, ClaimSet, evaluate
-from deasim.scenarios import MM, SCENARIOS, ScenarioOutput
+from deasim.runtime.actuator import Actuator
+from deasim.experiments.claims import Claim, ClaimSet, evaluate
+from deasim.experiments.scenarios import MM, SCENARIOS, ScenarioOutput
 
 
 @dataclass(frozen=True)
@@ -31,7 +31,7 @@ class PaperFigure:
     number: str
     caption: str  # the seed's caption
     scenario: str
-    draw: str  # a *_figure function of deasim.figures
+    draw: str  # a *_figure function of deasim.experiments.figures
     claims: tuple[str, ...]  # keys of the claims shown with it
 
 
@@ -101,7 +101,7 @@ def all_claims(act: Actuator, outputs: dict[str, ScenarioOutput]) -> ClaimSet:
 
 def write_paper(out: str | Path, act: Actuator, progress: bool = False,
                 log: Callable[[str], None] = print) -> tuple[Path, ClaimSet]:
-    from deasim import figures
+    from deasim.experiments import figures
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)

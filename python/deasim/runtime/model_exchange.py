@@ -22,7 +22,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.sundials import CVodeSolver
 
-from deasim.fmu import FMUError, variables_of
+from deasim.runtime.fmu import FMUError, start_up, variables_of
 
 
 @dataclass(frozen=True)
@@ -109,15 +109,8 @@ def _integrate(fmu: Any, fmi3: bool, md: Any, variables: dict, params: dict[str,
                    "Boolean": "Boolean"}[var.type]
             getattr(fmu, f"set{typ}")([var.vr], [value])
 
-    if fmi3:
-        set_params()
-        fmu.enterInitializationMode(tolerance=tolerance, startTime=t0)
-    else:
-        fmu.setupExperiment(tolerance=tolerance, startTime=t0)
-        set_params()
-        fmu.enterInitializationMode()
-    set_real(in_vr, list(initial))
-    fmu.exitInitializationMode()
+    start_up(lambda name, *args: getattr(fmu, name)(*args), 3 if fmi3 else 2, tolerance, t0, set_params,
+             lambda: set_real(in_vr, list(initial)))
     next_time_event = _update_discrete_states(fmu, fmi3)
     fmu.enterContinuousTimeMode()
 

@@ -24,9 +24,9 @@ from typing import Any, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
-from deasim import seed_equations as eq
-from deasim.actuator import Actuator, FMUError, PreparedInputs
-from deasim.profiles import MotionProfile, VoltageProfile
+from deasim.experiments import seed_equations as eq
+from deasim.runtime.actuator import Actuator, FMUError, PreparedInputs
+from deasim.runtime.profiles import MotionProfile, VoltageProfile
 
 FILM_KEYS = ("ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2",
              "prony.c1", "prony.nu1", "prony.c2", "prony.nu2")

@@ -25,14 +25,14 @@ from typing import Any
 import numpy as np
 from scipy.optimize import differential_evolution, linprog, minimize
 
-from deasim import seed_equations as eq
-from deasim.actuator import Actuator, ParamSource, Result, load_parameters
-from deasim.scenarios import MM, band_over, phase, work_cycle_profiles
+from deasim.experiments import seed_equations as eq
+from deasim.runtime.actuator import Actuator, ParamSource, Result, load_parameters
+from deasim.experiments.scenarios import MM, band_over, phase, work_cycle_profiles
 
 REACH_MARGIN = 0.5 * MM  # keep the stroke this far inside the linkage's reach (beta -> inf at its ends)
 K_MAX = 2.0  # N.m/rad, upper bound of a joint stiffness in the search
 
-# -- the frame in numpy (eqs. 26-38), vectorised over x: deasim.seed_equations ---
+# -- the frame in numpy (eqs. 26-38), vectorised over x: deasim.experiments.seed_equations ---
 
 frame_kinematics = eq.frame_kinematics
 joint_deflections = eq.joint_deflections

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from deasim.actuator import Result
+from deasim.runtime.actuator import Result
 
 MM = 1e-3
 
@@ -46,7 +46,7 @@ class Scenario:
     run: Callable[..., ScenarioOutput]
     figure_function: str
     driver: str = "position"
-    figure_module: str = "deasim.figures"
+    figure_module: str = "deasim.experiments.figures"
 
     def __call__(self, act: Any, **kwargs: Any) -> ScenarioOutput:
         return self.run(act, **kwargs)

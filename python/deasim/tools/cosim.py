@@ -25,12 +25,12 @@ from typing import Any
 
 import numpy as np
 
-from deasim.actuator import Result
-from deasim.fmu import CoSimInstance
-from deasim.load import LoadActuator
-from deasim.profiles import VoltageProfile
-from deasim.resources import LOAD_MODEL, SPRING_MODEL, fmu_path
-from deasim.scenario_base import MM, ScenarioOutput
+from deasim.runtime.actuator import Result
+from deasim.runtime.fmu import CoSimInstance
+from deasim.runtime.load import LoadActuator
+from deasim.runtime.profiles import VoltageProfile
+from deasim.runtime.resources import LOAD_MODEL, SPRING_MODEL, fmu_path
+from deasim.experiments.scenario_base import MM, ScenarioOutput
 
 
 @dataclass

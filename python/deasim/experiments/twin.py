@@ -1,4 +1,4 @@
-"""A Python twin of the model: deasim.seed_equations integrated with
+"""A Python twin of the model: deasim.experiments.seed_equations integrated with
 scipy's solve_ivp.  It shares no code with the FMU (another formulation of
 the charge: q itself, not its deficit; the frame from pin positions; the
 Prony branches as in eqs. 21-22), so it is a cross-check of the FMU as well
@@ -11,13 +11,13 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from deasim import seed_equations as eq
-from deasim.profiles import MotionProfile, VoltageProfile, evaluation_times
+from deasim.experiments import seed_equations as eq
+from deasim.runtime.profiles import MotionProfile, VoltageProfile, evaluation_times
 
 class Twin:
     """The model integrated by scipy: the charge q itself (eq. 4) and the
     Prony branches as filters of d sigma_e / dt (eqs. 21-22), on the
-    equations of deasim.seed_equations."""
+    equations of deasim.experiments.seed_equations."""
 
     def __init__(self, p: dict[str, Any]) -> None:
         self.p = p

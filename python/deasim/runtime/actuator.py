@@ -9,10 +9,10 @@ from typing import Any, Iterable
 import numpy as np
 from fmpy import read_model_description
 
-from deasim.fmu import CoSimInstance, FMUError, Variable, variables_of
-from deasim.parameters import ParameterSet, ParamSource, load_parameters
-from deasim.profiles import MotionProfile, VoltageProfile, communication_grid, evaluation_times
-from deasim.resources import POSITION_MODEL, fmu_path
+from deasim.runtime.fmu import CoSimInstance, FMUError, Variable, variables_of
+from deasim.runtime.parameters import ParameterSet, ParamSource, load_parameters
+from deasim.runtime.profiles import MotionProfile, VoltageProfile, communication_grid, evaluation_times
+from deasim.runtime.resources import POSITION_MODEL, fmu_path
 
 INPUTS = ("V_B", "x", "v", "a")
 INTERFACES = ("cs", "me")
@@ -70,7 +70,7 @@ class Actuator(ParameterSet):
     that FMI version (an explicit `fmu` file says its own); `interface` is
     "cs" (Co-Simulation: the FMU's CVODE, stepped here) or "me" (Model
     Exchange: fmpy's CVODE integrates the FMU's derivatives, the inputs set
-    at the same communication points; see deasim.model_exchange).
+    at the same communication points; see deasim.runtime.model_exchange).
     """
 
     def __init__(
@@ -222,7 +222,7 @@ class Actuator(ParameterSet):
         """The ME interface under deasim's ME master (fmpy's CVODE): the inputs
         set at each communication point as a Co-Simulation run sets them, an
         event where a profile has a breakpoint."""
-        from deasim.model_exchange import InputPoint, run_model_exchange
+        from deasim.runtime.model_exchange import InputPoint, run_model_exchange
 
         breaks = set(motion.breakpoints() + voltage.breakpoints())
 

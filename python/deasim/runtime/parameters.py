@@ -13,7 +13,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
-from deasim.fmu import Variable
+from deasim.runtime.fmu import Variable
 
 ParamSource = Mapping[str, Any] | str | Path | None
 

@@ -3,7 +3,7 @@ model, written from the paper and seed-notes.md, not from the C code.
 
 It serves the fit's first step (the elastic response of eq. 13 with the
 Maxwell force of eq. 7), the frame design's fast search (the frame of eqs.
-26-38 vectorised over x), the twin (deasim.twin, which integrates eq. 4 and
+26-38 vectorised over x), the twin (deasim.experiments.twin, which integrates eq. 4 and
 eqs. 21-22 with scipy) and the tests' cross-checks.  Where the FMU and this
 module must agree, the tests compare them; where an independent route
 exists it is used here (the frame's force from the energy of its pin

@@ -9,7 +9,7 @@ what a designer asks of the actuator in use.
   on them against the voltage, at three positions;
 - position-control: a PI controller on V_B (with the limit and slew rate of
   a real HV amplifier) holds a set position against a stepping load;
-- cosim (deasim.cosim): the load as a second FMU, coupled by a master.
+- cosim (deasim.tools.cosim): the load as a second FMU, coupled by a master.
 
 Each returns a ScenarioOutput like the position-driven scenarios."""
 
@@ -19,10 +19,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from deasim.actuator import Actuator, Result
-from deasim.load import ForceProfile, LoadActuator
-from deasim.profiles import VoltageProfile
-from deasim.scenario_base import MM, Scenario, ScenarioOutput
+from deasim.runtime.actuator import Actuator, Result
+from deasim.runtime.load import ForceProfile, LoadActuator
+from deasim.runtime.profiles import VoltageProfile
+from deasim.experiments.scenario_base import MM, Scenario, ScenarioOutput
 
 GRAVITY = 9.81
 
@@ -35,7 +35,7 @@ def film_params(act: LoadActuator) -> dict[str, Any]:
 
 def quasi_static_force(V: float, x: float, params: dict[str, Any], pos: Actuator) -> float:
     """F_a of the relaxed film at rest at x (the position FMU at initialisation)."""
-    from deasim.profiles import MotionProfile
+    from deasim.runtime.profiles import MotionProfile
 
     with pos.overridden(params):
         r = pos.run(MotionProfile(x).hold(1e-6), VoltageProfile(V), dt=1e-6, outputs=["F_a"])
@@ -229,20 +229,20 @@ def position_control(act: LoadActuator, x_set: float = 25 * MM, F0: float = 1.5,
 
 
 def _cosim(act: LoadActuator | None = None, **kwargs: Any) -> ScenarioOutput:
-    from deasim.cosim import cosim
+    from deasim.tools.cosim import cosim
 
     return cosim(act, **kwargs)
 
 
 LOAD_SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario("free-stroke", "stroke against a spring, voltage on and off, at 1-6 kV (the stroke-voltage curve)",
-             free_stroke, "free_stroke_figures", "load", "deasim.load_figures"),
+             free_stroke, "free_stroke_figures", "load", "deasim.experiments.load_figures"),
     Scenario("lift", "a weight lifted when the voltage is switched off: stroke and rise time against the mass",
-             lift, "lift_figures", "load", "deasim.load_figures"),
+             lift, "lift_figures", "load", "deasim.experiments.load_figures"),
     Scenario("blocked-force", "the platform clamped at three positions: force on the stops against voltage",
-             blocked_force, "blocked_force_figures", "load", "deasim.load_figures"),
+             blocked_force, "blocked_force_figures", "load", "deasim.experiments.load_figures"),
     Scenario("position-control", "a PI controller on V_B (limited, slew-rate limited) holds a set position",
-             position_control, "position_control_figures", "load", "deasim.load_figures"),
+             position_control, "position_control_figures", "load", "deasim.experiments.load_figures"),
     Scenario("cosim", "the load as a second FMU (LoadSpringDamper) in an fmpy and a libcosim master: coupling error",
-             _cosim, "cosim_figures", "load", "deasim.load_figures"),
+             _cosim, "cosim_figures", "load", "deasim.experiments.load_figures"),
 )}

@@ -1,4 +1,4 @@
-"""Figures of the load scenarios (deasim.load_scenarios, deasim.cosim)."""
+"""Figures of the load scenarios (deasim.experiments.load_scenarios, deasim.tools.cosim)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from deasim.figures import plt, save
-from deasim.scenarios import MM, ScenarioOutput
+from deasim.experiments.figures import plt, save
+from deasim.experiments.scenarios import MM, ScenarioOutput
 
 
 def free_stroke_figures(out: ScenarioOutput, folder: Path) -> list[Path]:

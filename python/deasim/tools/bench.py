@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from deasim.actuator import Actuator
-from deasim.resources import data_dir, default_fmu_path, default_parameters
-from deasim.scenarios import work_cycle_profiles
+from deasim.runtime.actuator import Actuator
+from deasim.runtime.resources import data_dir, default_fmu_path, default_parameters
+from deasim.experiments.scenarios import work_cycle_profiles
 
 
 def machine() -> str:
@@ -68,7 +68,7 @@ def _callgrind_count(command: list[str], function: str) -> int | None:
 
 def run_cycle_driver() -> Path | None:
     """bench/run_cycle.c as ./build.sh builds it (build/run_cycle in a checkout)."""
-    exe = Path(__file__).resolve().parents[2] / "build" / "run_cycle"
+    exe = Path(__file__).resolve().parents[3] / "build" / "run_cycle"
     return exe if exe.exists() else None
 
 
@@ -83,7 +83,7 @@ def callgrind_per_step(steps: tuple[float, ...] = (1e-3, 1e-2, 0.1)) -> tuple[st
 
     from fmpy import extract, read_model_description
 
-    from deasim.resources import LOAD_MODEL, fmu_path
+    from deasim.runtime.resources import LOAD_MODEL, fmu_path
 
     exe = data_dir() / "bench_dostep"
     if shutil.which("valgrind") is None or not exe.exists():
@@ -153,7 +153,7 @@ def actuator_run(dt: float, repeats: int, fmi: int) -> tuple[float, int]:
 def sweep_benchmark(runs: int = 100) -> list[str]:
     """ms per run of a `runs`-point Monte Carlo sweep of the thrust scenario
     (the frame's three stiffnesses drawn), on 2 worker processes and on 1."""
-    from deasim.sweep import Spec, run_dask
+    from deasim.tools.sweep import Spec, run_dask
 
     spec = Spec.from_dict({"scenario": "thrust", "vary": {f"frame.K{k}": {"normal": {"rel": 0.05}} for k in (1, 3)},
                            "samples": runs, "seed": 1, "summaries": ["on_thrust_mean_N", "on_thrust_band_N"]})
@@ -193,8 +193,8 @@ def twin_versus_fmu(dt: float, repeats: int, c_ns: float | None) -> str:
     work cycle at the FMU's default tolerance 1e-6, against the FMU on the
     same cycle and grid: through the C driver (its ns per doStep times the
     steps) and through deasim; with their worst disagreement."""
-    from deasim.profiles import communication_grid
-    from deasim.twin import Twin
+    from deasim.runtime.profiles import communication_grid
+    from deasim.experiments.twin import Twin
 
     params = default_parameters()
     motion, volts, _ = work_cycle_profiles()
@@ -222,9 +222,9 @@ def twin_versus_fmu(dt: float, repeats: int, c_ns: float | None) -> str:
 def fit_benchmark() -> None:
     """The acceptance-size fit of issue 5: ramp-hold tests at 10 and 1 mm/s to
     fit, 50 Hz, noise 0.05 N; prints the time and the number of FMU runs."""
-    from deasim.fit import Measurement, fit_film
-    from deasim.profiles import VoltageProfile
-    from deasim.scenarios import MM, ramp_hold_motion
+    from deasim.tools.fit import Measurement, fit_film
+    from deasim.runtime.profiles import VoltageProfile
+    from deasim.experiments.scenarios import MM, ramp_hold_motion
 
     true = {"ogden.mu1": 90000.0, "ogden.alpha1": 1.9, "ogden.mu2": 10.0, "ogden.alpha2": 6.2,
             "prony.c1": 0.35, "prony.nu1": 1.0, "prony.c2": 0.42, "prony.nu2": 0.1}

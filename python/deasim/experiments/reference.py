@@ -16,9 +16,9 @@ from typing import Iterable
 
 import numpy as np
 
-from deasim.actuator import Actuator
-from deasim.resources import default_fmu_path, reference_dir
-from deasim.scenarios import SCENARIOS, ScenarioOutput, work_cycle_profiles
+from deasim.runtime.actuator import Actuator
+from deasim.runtime.resources import default_fmu_path, reference_dir
+from deasim.experiments.scenarios import SCENARIOS, ScenarioOutput, work_cycle_profiles
 
 REFERENCE_DIR = reference_dir()
 ROWS_PER_RUN = 200

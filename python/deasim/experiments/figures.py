@@ -2,7 +2,7 @@
 
 Each `*_figure` function draws one figure of the seed from a scenario's
 output and returns it; the `*_figures` functions are what a Scenario writes
-(deasim run), and deasim.paper saves the same figures under the seed's
+(deasim run), and deasim.experiments.paper saves the same figures under the seed's
 figure numbers."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from deasim.scenarios import MM, ScenarioOutput, phase  # noqa: E402
+from deasim.experiments.scenarios import MM, ScenarioOutput, phase  # noqa: E402
 
 Figure = Any  # matplotlib.figure.Figure
 
@@ -221,7 +221,7 @@ def step_response_figures(out: ScenarioOutput, folder: Path) -> list[Path]:
 
 def write_figures(out: ScenarioOutput, folder: Path) -> list[Path]:
     """The figures of a scenario's output, by the scenario that made it."""
-    from deasim.scenarios import SCENARIOS
+    from deasim.experiments.scenarios import SCENARIOS
 
     return SCENARIOS[out.name].figures(out, folder)
 

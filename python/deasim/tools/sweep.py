@@ -9,7 +9,7 @@ does not depend on which worker computed it nor on how many there are.
 
 SPEC:
 {
-  "scenario": "thrust",                       # a name of deasim.scenarios.SCENARIOS
+  "scenario": "thrust",                       # a name of deasim.experiments.scenarios.SCENARIOS
   "scenario_args": {"v_max_mm_s": 0.8},       # fixed keyword arguments of the scenario
   "params": "FRAME.json" | {"elec.R_E": 1e5},  # base parameters (file relative to the SPEC)
   "vary": {
@@ -40,9 +40,9 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
-from deasim.actuator import Actuator, FMUError, load_parameters
-from deasim.resources import default_fmu_path
-from deasim.scenarios import SCENARIOS, ScenarioOutput
+from deasim.runtime.actuator import Actuator, FMUError, load_parameters
+from deasim.runtime.resources import default_fmu_path
+from deasim.experiments.scenarios import SCENARIOS, ScenarioOutput
 
 DERIVED: dict[str, Callable[[ScenarioOutput], float]] = {
     "peak_i_B_A": lambda out: max(float(np.max(np.abs(r["i_B"]))) for r in out.runs.values()),

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from deasim.scenarios import ScenarioOutput
+from deasim.experiments.scenarios import ScenarioOutput
 
 SPEEDS = ("0.4", "0.8", "2", "5", "10")
 

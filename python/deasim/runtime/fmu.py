@@ -57,6 +57,26 @@ class StepResult:
     last_successful_time: float = float("nan")
 
 
+def start_up(call: Callable[..., Any], fmi_version: int, tolerance: float, start_time: float,
+             set_parameters: Callable[[], None], set_inputs: Callable[[], None]) -> None:
+    """FMI's start-up, written once for both versions and both interfaces:
+    FMI 2.0 sets up the experiment first (fmi2SetupExperiment, FMI 2.0.4
+    section 2.1.6), then the parameters, then enters initialisation; FMI 3.0
+    sets the parameters in Instantiated and gives the tolerance and start time
+    to fmi3EnterInitializationMode (FMI 3.0, section 2.3, state Instantiated).  The initial
+    inputs are set in Initialization Mode, then it is left.  call(name, *args)
+    calls fmpy's method of that name (raising on a refused call)."""
+    if fmi_version == 2:
+        call("setupExperiment", tolerance, start_time)
+        set_parameters()
+        call("enterInitializationMode")
+    else:
+        set_parameters()
+        call("enterInitializationMode", tolerance, start_time)
+    set_inputs()
+    call("exitInitializationMode")
+
+
 class CoSimInstance:
     """A Co-Simulation instance of the FMU at `path` (its FMI version read
     from its model description), reusable across runs (`reset`)."""
@@ -123,16 +143,9 @@ class CoSimInstance:
     def initialize(self, tolerance: float, start_time: float, params: dict[str, Any],
                    inputs: dict[str, float]) -> None:
         """Sets up the experiment, the parameters and the initial inputs, and
-        leaves initialization mode."""
-        if self.fmi_version == 2:
-            self.call("setupExperiment", tolerance, start_time)
-            self.set_values(params)
-            self.call("enterInitializationMode")
-        else:
-            self.set_values(params)
-            self.call("enterInitializationMode", tolerance, start_time)
-        self.set_values(inputs)
-        self.call("exitInitializationMode")
+        leaves initialization mode (start_up)."""
+        start_up(self.call, self.fmi_version, tolerance, start_time, lambda: self.set_values(params),
+                 lambda: self.set_values(inputs))
 
     def set_values(self, values: dict[str, Any]) -> None:
         by_type: dict[str, tuple[list[int], list[Any]]] = {"Real": ([], []), "Integer": ([], []), "Boolean": ([], [])}

@@ -1,0 +1,1 @@
+"""The tools: film identification (fit), frame design, sweeps, benchmarks, co-simulation with a second FMU."""
