@@ -19,6 +19,7 @@ from hypothesis_profiles import examples
 from hypothesis import strategies as st
 
 from deasim import MotionProfile, VoltageProfile
+from deasim.runtime.fmu import CoSimInstance
 from deasim.runtime.resources import default_fmu_path
 from deasim.experiments.scenarios import work_cycle_profiles
 from fmi_driver import DISCARD, ERROR, OK, WARNING, RawFMU
@@ -336,30 +337,25 @@ def test_any_edited_state_is_refused_or_restores_to_finite_outputs(saved, offset
 
 def drive(motion: MotionProfile, volts: VoltageProfile, dt: float, tol: float, perturb: float = 0.0,
           seed: int = 0) -> tuple[np.ndarray, int]:
-    """The raw FMU driven along the profiles at communication step dt, every
-    input multiplied by (1 + perturb * r) with r = +-1 at random each step."""
+    """The FMU driven along the profiles at communication step dt (the
+    profiles sampled at each step's start), every input multiplied by
+    (1 + perturb * r) with r = +-1 at random each step; every step must
+    return OK or Warning (deasim's step loop raises FMUError on anything
+    else, with the FMU's messages)."""
     rng = np.random.default_rng(seed)
     names = ["F_a", "F_f", "F_ve", "F_em", "q", "i_B", "E_B", "W_em"]
-    f = RawFMU(FMU)
+    n = int(round((motion.end_time - motion.t_start) / dt))
+    ts = motion.t_start + dt * np.arange(n)
+    inputs = np.column_stack([volts.values(ts), motion.states(ts)])
+    inputs *= 1 + perturb * rng.choice([-1.0, 1.0], inputs.shape)
+    inst = CoSimInstance(FMU)
     try:
-        assert f.init(params={}, inputs={"x": motion.x_start, "V_B": volts.initial}, tol=tol) == OK
-        t, rows = motion.t_start, []
-        n = int(round((motion.end_time - motion.t_start) / dt))
-        for k in range(n):
-            x, v, a = motion.state(t)
-            V = volts.value(t)
-            vals = np.array([V, x, v, a]) * (1 + perturb * rng.choice([-1.0, 1.0], 4))
-            f.set_real(dict(zip(["V_B", "x", "v", "a"], map(float, vals))))
-            st_ = f.step(t, dt)
-            assert st_ in (OK, WARNING), f.messages()[-3:]
-            rows.append(f.get_real(names))
-            t = motion.t_start + (k + 1) * dt
-        restarts = ctypes.c_int()
-        vr = (ctypes.c_uint * 1)(f.vr["solver.restarts"])
-        assert f.call("fmi2GetInteger", vr, ctypes.c_size_t(1), ctypes.byref(restarts)) == OK
-        return np.array(rows), restarts.value
+        inst.initialize(tol, motion.t_start, {}, {"x": motion.x_start, "V_B": volts.initial})
+        rows = np.empty((n, len(names)))
+        inst.step_loop(["V_B", "x", "v", "a"], names)(ts.tolist(), [dt] * n, inputs, rows)
+        return rows, inst.get_integers(["solver.restarts"])[0]
     finally:
-        f.free()
+        inst.free()
 
 
 @pytest.mark.parametrize("tol,within", [(1e-12, 1e-9), (1e-9, 1e-6)])

@@ -73,7 +73,10 @@ def test_the_wheel_installs_in_a_fresh_venv_and_works_from_an_empty_folder(tmp_p
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, capture_output=True, timeout=300)
     py, deasim = venv / "bin" / "python", venv / "bin" / "deasim"
-    pip = subprocess.run([str(py), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(wheel)],
+    # --no-compile: the dependencies' modules are compiled when first imported,
+    # not all ahead (which shows nothing about the wheel)
+    pip = subprocess.run([str(py), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-compile",
+                          str(wheel)],
                          capture_output=True, text=True, timeout=1200)
     assert pip.returncode == 0, pip.stdout + pip.stderr
     t_install = time.perf_counter() - t0
