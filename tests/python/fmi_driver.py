@@ -9,8 +9,8 @@ reports fmi2Discard when the FMU refuses an evaluation."""
 
 from __future__ import annotations
 
-import atexit
 import ctypes
+import multiprocessing.util
 import re
 import shutil
 import xml.etree.ElementTree as ET
@@ -64,6 +64,9 @@ def empty_reason(message: str) -> bool:
 # Each FMU file is unzipped once per process (a pytest-xdist worker or the
 # session) and the folder removed when the process ends; the binary loaded
 # from it serves every Driver (its instances share nothing: no global state).
+# multiprocessing's finalizers, not atexit: a child started with fork ends
+# without running atexit but runs these, and starts with the parent's
+# cleared (so it removes only what it unzipped itself).
 _EXTRACTED: dict[tuple[str, float], str] = {}
 
 
@@ -71,7 +74,7 @@ def extracted(path: Path) -> str:
     key = (str(Path(path).resolve()), Path(path).stat().st_mtime)
     if key not in _EXTRACTED:
         folder = extract(str(path))
-        atexit.register(shutil.rmtree, folder, True)
+        multiprocessing.util.Finalize(None, shutil.rmtree, args=(folder, True), exitpriority=0)
         _EXTRACTED[key] = folder
     return _EXTRACTED[key]
 
