@@ -66,8 +66,10 @@ def test_reach_of_a_crank_longer_than_the_rod_stops_where_the_rod_stands_upright
 @pytest.fixture(scope="module")
 def designed(tmp_path_factory, fmu_path):
     out = tmp_path_factory.mktemp("design") / "FRAME.json"
-    r = subprocess.run([sys.executable, "-m", "deasim", "--fmu", str(fmu_path), "design", "--out", str(out)],
-                       capture_output=True, text=True, timeout=600)
+    # 20 generations of the global search (the default is 60): the design
+    # these tests check reaches a band of 0.05 N, the bound below is 0.32 N
+    r = subprocess.run([sys.executable, "-m", "deasim", "--fmu", str(fmu_path), "design", "--maxiter", "20", "--out",
+                        str(out)], capture_output=True, text=True, timeout=600)
     assert r.returncode in (0, 3), r.stderr
     return out, r
 
