@@ -187,12 +187,13 @@ demo)
     ;;
 test)
     configure_and_build build-asan "${NATIVE_SUNDIALS[@]}" -DDEA_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
+    tests_started=$SECONDS
     say "== C unit tests (ctest)"
     (cd build && ctest --output-on-failure)
     say "== C unit tests under AddressSanitizer + UBSan (ctest)"
     (cd build-asan && ctest --output-on-failure)
     say "== FMU and harness tests (pytest, $(nproc) workers)"
-    "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider tests/python
+    "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider --durations=15 tests/python
     say "== FMI tests against the FMU built with AddressSanitizer + UBSan (pytest)"
     # the sanitizer runtime must come first in a Python process; CPython's own
     # allocations are not ours to leak-check (the C stress test does that)
@@ -204,6 +205,7 @@ test)
         tests/python/test_call_sequences.py tests/python/test_instances.py tests/python/test_never_nan.py \
         tests/python/test_one_core_four_interfaces.py tests/python/test_load_fmu.py \
         tests/python/test_call_table.py tests/python/test_bounded_work.py tests/python/test_stepping_past_the_step_end.py
+    say "== every test passed: $((SECONDS - tests_started)) s after set-up ($SECONDS s in all)"
     ;;
 test-fast)
     # the edit loop: the C unit tests and the unit-level FMI tests (the standard's
