@@ -202,7 +202,7 @@ test)
         DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" DEASIM_LOAD_FMU="$ROOT/build-asan/ConstantForceDEA_Load.fmu" \
         "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider -k "not self_contained and not validates_has_every" \
         tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
-        tests/python/test_call_sequences.py tests/python/test_instances.py tests/python/test_never_nan.py \
+        tests/python/test_instances.py tests/python/test_never_nan.py \
         tests/python/test_one_core_four_interfaces.py tests/python/test_load_fmu.py \
         tests/python/test_call_table.py tests/python/test_bounded_work.py tests/python/test_stepping_past_the_step_end.py
     say "== every test passed: $((SECONDS - tests_started)) s after set-up ($SECONDS s in all)"

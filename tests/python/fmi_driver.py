@@ -21,6 +21,8 @@ from typing import Any, Sequence
 import numpy as np
 from fmpy import extract, read_model_description
 
+from deasim.runtime.fmu import start_up
+
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 INTERFACES = ("fmi2-cs", "fmi2-me", "fmi3-cs", "fmi3-me")
 
@@ -256,15 +258,42 @@ class Driver:
 
     def init(self, params: dict[str, Any] | None = None, inputs: dict[str, float] | None = None,
              tol: float | None = 1e-9, start: float = 0.0) -> int:
-        assert self.setup(tol, start) == OK
-        for k, v in (params or {}).items():
-            st = self.set_any({k: v})
-            if st != OK:
-                return st
-        assert self.enter_init() == OK
-        if inputs:
-            assert self.set_real(inputs) <= WARNING
-        return self.exit_init()
+        """deasim's one FMI 2/3 start-up (deasim.runtime.fmu.start_up) on the
+        raw calls: the status of a parameter refused, or of leaving
+        initialisation (setting up and entering it must succeed)."""
+
+        class Refused(Exception):
+            pass
+
+        def enter(*_: Any) -> int:
+            if self.v3:  # FMI 3 gives the experiment to fmi3EnterInitializationMode
+                self.setup(tol, start)
+            return self.enter_init()
+
+        raw = {"setupExperiment": lambda *_: self.setup(tol, start), "enterInitializationMode": enter,
+               "exitInitializationMode": lambda *_: self.exit_init()}
+        last = [OK]
+
+        def call(name: str, *args: Any) -> None:
+            last[0] = raw[name](*args)
+            if name != "exitInitializationMode":
+                assert last[0] == OK, (name, self.messages()[-3:])
+
+        def set_parameters() -> None:
+            for k, v in (params or {}).items():
+                st = self.set_any({k: v})
+                if st != OK:
+                    raise Refused(st)
+
+        def set_inputs() -> None:
+            if inputs:
+                assert self.set_real(inputs) <= WARNING
+
+        try:
+            start_up(call, 3 if self.v3 else 2, tol, start, set_parameters, set_inputs)
+        except Refused as refused:
+            return int(refused.args[0])
+        return last[0]
 
     def terminate(self) -> int:
         return self.call("fmi2Terminate")

@@ -467,17 +467,22 @@ def test_bad_call_in_a_child_process(interface, case):
 
 # -- random call sequences against a twin ------------------------------------------------------
 
-INPUT_X = st.one_of(st.floats(0.012, 0.05), st.sampled_from([0.0, 0.2, math.nan]))
-VOLTS = st.one_of(st.floats(0.0, 5000.0), st.sampled_from([math.nan, 1e300]))
+INPUT_X = st.one_of(st.floats(0.012, 0.05), st.sampled_from([0.0, -0.01, 0.2, math.nan, math.inf]))
+VOLTS = st.one_of(st.floats(0.0, 5000.0), st.sampled_from([math.nan, -math.inf, 1e9, 1e300]))
 PARAMS = st.sampled_from([("elec.R_E", 2e5), ("elec.R_E", -1.0), ("prony.c1", 0.5), ("prony.c1", 2.0),
-                          ("frame.K1", 0.02), ("g", math.nan)])
+                          ("film.lambda_p", 0.5), ("frame.K1", 0.02), ("g", math.nan), ("film.x_ref", 0.006)])
+TOLERANCES = st.sampled_from([1e-8, 1e-6, 2.0, -1.0])  # the last two out of [1e-14, 0.1]
 
 
 def machine_for(interface: str) -> type:
     class Calls(RuleBasedStateMachine):
-        """Any call in any order on `fmu`; `twin` receives only what `fmu`
-        accepted.  A refused call changes nothing, so both agree bit for bit
-        after every call; nothing crashes and no output is NaN."""
+        """Any call in any order on `fmu`, with any values (tolerances, parameters
+        and inputs outside their ranges, not finite; in Co-Simulation steps of
+        any size from any time); `twin` receives only what `fmu` accepted.  A
+        refused call changes nothing and says why, so both agree bit for bit
+        after every call; nothing crashes and no output is NaN behind OK.
+        (Which call is allowed in which state is test_call_table.py's, from
+        the standards' tables, exhaustively.)"""
 
         @initialize()
         def start(self) -> None:
@@ -502,10 +507,14 @@ def machine_for(interface: str) -> type:
             self.fmu.free()
             self.twin.free()
 
-        @rule()
-        def enter_init(self) -> None:
-            s = self.both(lambda d: (d.setup(1e-8), d.enter_init())[1])
-            if self.mode != "instantiated":
+        @rule(tol=TOLERANCES)
+        def enter_init(self, tol) -> None:
+            def setup_and_enter(d: Driver) -> int:
+                s = d.setup(tol)  # FMI 3 only keeps it for fmi3EnterInitializationMode
+                return s if s != OK else d.enter_init()
+
+            s = self.both(setup_and_enter)
+            if self.mode != "instantiated" or not 1e-14 <= tol <= 0.1:
                 assert s == ERROR
             elif s == OK:
                 self.mode = "init"
@@ -524,9 +533,9 @@ def machine_for(interface: str) -> type:
             if self.mode == "running":
                 assert s == ERROR
 
-        @rule(x=INPUT_X, V=VOLTS, v=st.floats(-0.01, 0.01))
-        def set_inputs(self, x, V, v) -> None:
-            self.both(lambda d: d.set_real({"x": x, "V_B": V, "v": v, "a": 0.0}))
+        @rule(x=INPUT_X, V=VOLTS, v=st.floats(-0.01, 0.01), a=st.floats(-0.1, 0.1))
+        def set_inputs(self, x, V, v, a) -> None:
+            self.both(lambda d: d.set_real({"x": x, "V_B": V, "v": v, "a": a}))
 
         @precondition(lambda self: self.mode == "running")
         @rule(h=st.sampled_from([0.01, 0.05, 0.2]))
@@ -535,8 +544,19 @@ def machine_for(interface: str) -> type:
             s = self.both(lambda d: d.step(t, h))
             if s in (OK, WARNING) and not self.fmu.me:
                 self.fmu.time = self.twin.time = t + h
-            if not self.fmu.v3 and not self.fmu.me and s in (OK, WARNING):
-                pass
+
+        @precondition(lambda self: interface.endswith("cs"))
+        @rule(h=st.one_of(st.floats(1e-4, 0.5), st.sampled_from([0.0, -0.1, math.nan])),
+              skew=st.sampled_from([0.0, 0.0, 0.3]))
+        def step_with_any_arguments(self, h, skew) -> None:
+            """Co-Simulation: a step of any size, from the FMU's time or not, in
+            any mode; refused unless running, h > 0 and from its time."""
+            t = self.fmu.real_status()[1] if self.mode == "running" else 0.0
+            s = self.both(lambda d: d.step(t + skew, h))
+            if self.mode != "running" or not h > 0 or skew != 0.0:
+                assert s == ERROR
+            elif s in (OK, WARNING):
+                self.fmu.time = self.twin.time = t + h
 
         @precondition(lambda self: len(self.saved) < 3)
         @rule()
@@ -585,8 +605,8 @@ def machine_for(interface: str) -> type:
 @pytest.mark.parametrize("iface", INTERFACES)
 def test_random_call_sequences_agree_with_a_twin(iface):
     machine = machine_for(iface)
-    machine.TestCase.settings = settings(max_examples=examples(25 if iface.endswith("me") else 60),
-                                         stateful_step_count=20,
+    me = iface.endswith("me")
+    machine.TestCase.settings = settings(max_examples=examples(25 if me else 150), stateful_step_count=20 if me else 30,
                                          suppress_health_check=[HealthCheck.too_slow])
     machine.TestCase("runTest").runTest()
 
@@ -601,7 +621,8 @@ def test_the_sequence_that_once_failed_a_fresh_clone(iface):
     m = machine_for(iface)()
     m.start()
     try:
-        for call in (m.enter_init, m.exit_init, lambda: m.step(h=0.01), m.enter_init, lambda: m.step(h=0.01)):
+        for call in (lambda: m.enter_init(1e-8), m.exit_init, lambda: m.step(h=0.01), lambda: m.enter_init(1e-8),
+                     lambda: m.step(h=0.01)):
             m.same_and_finite()
             call()
         m.same_and_finite()
