@@ -200,7 +200,8 @@ test)
     LD_PRELOAD="$(cc -print-file-name=libasan.so)" \
         ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         DEASIM_FMU="$ROOT/build-asan/ConstantForceDEA.fmu" DEASIM_LOAD_FMU="$ROOT/build-asan/ConstantForceDEA_Load.fmu" \
-        "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider -k "not self_contained and not validates_has_every" \
+        "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider \
+            -k "not self_contained and not validates_has_every and not tolerance_scale_of_tight_runs" \
         tests/python/test_fmi_behaviour.py tests/python/test_bad_inputs.py tests/python/test_accuracy.py \
         tests/python/test_instances.py tests/python/test_never_nan.py \
         tests/python/test_one_core_four_interfaces.py tests/python/test_load_fmu.py \

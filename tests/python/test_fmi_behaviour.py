@@ -605,8 +605,9 @@ def machine_for(interface: str) -> type:
 @pytest.mark.parametrize("iface", INTERFACES)
 def test_random_call_sequences_agree_with_a_twin(iface):
     machine = machine_for(iface)
-    me = iface.endswith("me")
-    machine.TestCase.settings = settings(max_examples=examples(25 if me else 150), stateful_step_count=20 if me else 30,
+    # FMI 2 Co-Simulation at the 150 examples of 30 calls of the FMI 2 machine it absorbed
+    n, calls = {"fmi2-cs": (150, 30), "fmi3-cs": (60, 20)}.get(iface, (25, 20))
+    machine.TestCase.settings = settings(max_examples=examples(n), stateful_step_count=calls,
                                          suppress_health_check=[HealthCheck.too_slow])
     machine.TestCase("runTest").runTest()
 

@@ -111,16 +111,13 @@ def test_solver_failure_matches_a_smooth_run_after_retries():
     def run(max_steps: int) -> float:
         f = RawFMU(default_fmu_path())
         try:
-            assert f.init(params={"solver.max_steps": max_steps}, inputs={"x": 0.02}) == OK
+            # tolerance 1e-8: CVODE at 1e-9, where a fresh start covers enough of
+            # the charging transient in ten internal steps for this master
+            assert f.init(params={"solver.max_steps": max_steps}, inputs={"x": 0.02}, tol=1e-8) == OK
             t, h, n = 0.0, 0.1, 0
             while t < 1.0 - 1e-12:
                 n += 1
-                # a guard against a master that never gets there, not the
-                # claim: every retry restarts CVODE from the saved state, and
-                # ten fresh internal steps at its tolerance (a tenth of the
-                # FMU's 1e-9) cover about 1e-7 s of the charging transient,
-                # so this master needs about 60,000 attempts in all
-                assert n < 200000, "the retries do not converge"
+                assert n < 20000, "the retries do not converge"
                 f.set_real({"x": 0.02, "V_B": 4000.0})
                 step = min(h, 1.0 - t)
                 saved = f.get_state()
