@@ -62,3 +62,20 @@ def raw(fmu_path: Path):
     fmu = RawFMU(fmu_path)
     yield fmu
     fmu.free()
+
+
+# The modules of the longest tests first (their --durations in a fresh-clone
+# run), so that pytest-xdist's workers, which take the tests in this order,
+# finish together instead of one waiting through a long last test.  Whole
+# modules move, in their own order, so that no module-scoped fixture is set
+# up twice.
+LONGEST_FIRST = ("test_wheel.py", "test_fit.py", "test_seed_claims.py", "test_frame_design.py",
+                 "test_load_scenarios.py", "test_never_nan.py", "test_harness.py", "test_sweep.py", "test_examples.py")
+
+
+def pytest_collection_modifyitems(session, config, items) -> None:  # type: ignore[no-untyped-def]
+    def rank(item) -> int:  # type: ignore[no-untyped-def]
+        name = item.nodeid.split("::", 1)[0].rsplit("/", 1)[-1]
+        return LONGEST_FIRST.index(name) if name in LONGEST_FIRST else len(LONGEST_FIRST)
+
+    items.sort(key=rank)  # stable: every module keeps its tests' order
