@@ -24,28 +24,30 @@ const size_t core_nvars = sizeof core_var_table / sizeof core_var_table[0];
 
 /* ---- logging -------------------------------------------------------------- */
 
-void core_log_message(Instance *c, InstStatus status, int category, const char *fmt, ...)
+/* A message of a category to the environment's logger, when the category is on. */
+static void log_va(Instance *c, InstStatus status, int category, const char *fmt, va_list ap)
 {
     if (!c || !c->logger) return;
     if (!c->log_enabled[category] && !c->log_enabled[LOG_ALL]) return;
     char text[1536];
-    va_list ap;
-    va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
-    va_end(ap);
     c->logger(c->env, c->name, status, INST_LOG_CATEGORY_NAMES[category], text);
 }
 
+void core_log_message(Instance *c, InstStatus status, int category, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    log_va(c, status, category, fmt, ap);
+    va_end(ap);
+}
 
 void inst_log_error(Instance *c, const char *fmt, ...)
 {
-    if (!c || !c->logger || (!c->log_enabled[LOG_ERROR] && !c->log_enabled[LOG_ALL])) return;
-    char text[1536];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
+    log_va(c, INST_ERROR, LOG_ERROR, fmt, ap);
     va_end(ap);
-    c->logger(c->env, c->name, INST_ERROR, INST_LOG_CATEGORY_NAMES[LOG_ERROR], text);
 }
 
 InstMode inst_mode(const Instance *c) { return (InstMode)c->s.mode; }

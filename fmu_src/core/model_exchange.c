@@ -98,8 +98,10 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
 #if MODEL_NEVENT_INDICATORS > 0
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
     double g[MODEL_NROOTS];
-    EvalPoint p = core_evaluation_point(&c->model, &c->s);
-    if ((c->s.mode & MODE_RUNNING) && me_point(c, &p) != 0) {
+    EvalPoint p;
+    if (!(c->s.mode & MODE_RUNNING)) {
+        p = core_evaluation_point(&c->model, &c->s);
+    } else if (me_point(c, &p) != 0) {
         LOG_DISCARD(c, "%s at t = %s s: %s", fn, TXT_NUM(c->s.time), c->msg);
         return INST_DISCARD;
     }

@@ -460,9 +460,8 @@ static void refresh_stats(Solver *s)
 SolverStats solver_stats(const Solver *s)
 {
     if (s->stats_cleared) return (SolverStats){0, 0, 0, 0};
-    SolverStats st = {0, 0, 0, s->restarts};
-    if (s->initialised) st = (SolverStats){s->cvode_stats.steps, s->cvode_stats.rhs_evals, s->cvode_stats.jac_evals,
-                                           s->restarts};
+    SolverStats st = s->cvode_stats; /* zero until CVODE has been called */
+    st.restarts = s->restarts;
     st.steps += s->base.steps;
     st.rhs_evals += s->base.rhs_evals;
     st.jac_evals += s->base.jac_evals;
