@@ -12,7 +12,7 @@
 
 InstStatus inst_get_state(Instance *c, const char *fn, void **state)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     if (!state) {
         LOG_ERR(c, "%s: FMUstate is NULL", fn);
         return INST_ERROR;

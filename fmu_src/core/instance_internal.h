@@ -92,6 +92,6 @@ InstStatus core_check_warnings(Instance *c, double t);
 
 /* ---- variables.c */
 void core_me_inputs_set(DynState *s, const ModelTrajectory *before);
-void core_me_settle_inputs(DynState *s);
+void core_me_settle_inputs(Instance *c);
 
 #endif

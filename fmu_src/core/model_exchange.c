@@ -13,9 +13,83 @@
 size_t inst_number_of_states(void) { return MODEL_NSTATES; }
 size_t inst_number_of_event_indicators(void) { return MODEL_NEVENT_INDICATORS; }
 
+/* Whether a master whose solver has evaluated the model up to t_evaluated
+ * with the old inputs must restart it at a jump of the inputs now.  Over
+ * that stretch T its history lacks the rates' change df, so its states are
+ * off by the deviation d' = J d + df grown from 0, estimated by one
+ * backward-Euler step, d = (I - T J)^-1 T df: stiff-aware, so that the
+ * charge, which follows V_B within R_E C, and the energies it feeds count
+ * with their relaxation, not with the whole stretch.  It is measured as the
+ * master measures its local errors, CVODE's root mean square over the
+ * states of d / (rtol (|y| + nominal)): masters take their absolute
+ * tolerances from the nominals (FMI 2.0.4, 3.2.2, "absoluteTolerance[i] =
+ * 0.01*tolerance*x_nominal[i]"; fmpy and fmusim use rtol * nominal).  The
+ * jump is left to the master's error control only below a tenth of that
+ * weight: its next step starts from a history that is off by d, and BDF's
+ * error estimate of that step is several times d (a stiff state that must
+ * move to a new equilibrium keeps failing the error test until the step
+ * resolves its relaxation).  At one weight, stock fmpy's CVODE failed its
+ * error test seven times in a row after an acceleration's jump at rtol
+ * 1e-10; at a tenth every run of tests/python/test_model_exchange_in_fmpy.py
+ * completes.  A voltage step, or an acceleration's jump once the solver's
+ * steps have grown, is orders of magnitude above it; a smooth motion
+ * sampled every millisecond is below it.  df is judged at both ends of the
+ * stretch (an acceleration's jump grows along it). */
+#define ABSORBED_FRACTION 0.1
+static int jump_needs_restart(Instance *c)
+{
+    if (!c->model_valid) return 1;
+    const DynState *s = &c->s;
+    const double T = s->t_evaluated - s->time;
+    const EvalPoint p = core_evaluation_point(&c->model, s);
+    double nominal[MODEL_NSTATES], J[MODEL_NSTATES][MODEL_NSTATES], Jin[MODEL_NSTATES][MODEL_NINPUTS];
+    double step[MODEL_NSTATES * MODEL_NSTATES];
+    model_nominals(&c->model, nominal);
+    model_rates_partials(&c->model, &p.tr, p.t, &p.ref, p.y, J, Jin);
+    for (int i = 0; i < MODEL_NSTATES; ++i)
+        for (int j = 0; j < MODEL_NSTATES; ++j) step[i * MODEL_NSTATES + j] = (i == j) - T * J[i][j];
+    const double ends[2] = {p.t, s->t_evaluated};
+    for (int e = 0; e < 2; ++e) {
+        double now[MODEL_NSTATES], before[MODEL_NSTATES], d[MODEL_NSTATES];
+        model_rates(&c->model, &p.tr, ends[e], &p.ref, p.y, now);
+        model_rates(&c->model, &s->pending_from, ends[e], &p.ref, p.y, before);
+        for (int i = 0; i < MODEL_NSTATES; ++i) d[i] = T * (now[i] - before[i]);
+        if (solver_dense_solve(MODEL_NSTATES, step, d) != 0) return 1;
+        double sum = 0.0;
+        for (int i = 0; i < MODEL_NSTATES; ++i) {
+            const double r = d[i] / (s->rtol * (fabs(p.y[i]) + nominal[i]));
+            sum += r * r;
+        }
+        if (!(sum <= ABSORBED_FRACTION * ABSORBED_FRACTION * MODEL_NSTATES)) return 1; /* NaN included */
+    }
+    return 0;
+}
+
+/* Inputs set since the last evaluation (core_me_inputs_set), judged
+ * together.  Inputs that continue the trajectory up to rounding keep it
+ * (and its anchor, as in Co-Simulation).  Inputs that jump take effect at
+ * once; a master that sets them as it evaluates, forward in time, needs
+ * nothing more, but one that applies them only at its communication points
+ * (fmpy, fmusim) has by then evaluated the model past this instant with the
+ * old inputs: when that matters to its error control (jump_needs_restart),
+ * the FMU asks for a step event (CompletedIntegratorStep's enterEventMode),
+ * at which such masters restart their solver here.  The states are
+ * physical and stay as they are. */
+void core_me_settle_inputs(Instance *c)
+{
+    DynState *s = &c->s;
+    if (!s->inputs_pending) return;
+    s->inputs_pending = 0;
+    if (model_inputs_continue(&s->pending_from, s->time, &s->inputs, core_clock_resolution(s->time))) {
+        s->traj = s->pending_from;
+        return;
+    }
+    if (s->t_evaluated > s->time + core_clock_resolution(s->time) && jump_needs_restart(c)) s->input_jump = 1;
+}
+
 InstStatus inst_set_time(Instance *c, double t)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     c->s.time = t;
     c->s.outputs_dirty = 1;
     return INST_OK;
@@ -62,7 +136,7 @@ static int me_point(Instance *c, EvalPoint *p)
 
 InstStatus inst_get_derivatives(Instance *c, const char *fn, double dx[], size_t n)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     if (!check_count(c, fn, n, MODEL_NSTATES, "derivatives")) return INST_ERROR;
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
     EvalPoint p;
@@ -93,7 +167,7 @@ InstStatus inst_get_nominals(Instance *c, const char *fn, double nominal[], size
 
 InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], size_t n)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     if (!check_count(c, fn, n, MODEL_NEVENT_INDICATORS, "event indicators")) return INST_ERROR;
 #if MODEL_NEVENT_INDICATORS > 0
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
@@ -122,7 +196,7 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
 
 InstStatus inst_enter_event_mode(Instance *c)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     /* the environment's solver restarts after the event */
     c->s.t_evaluated = -INFINITY;
     c->s.mode = MODE_EVENT;
@@ -169,7 +243,7 @@ InstStatus inst_enter_continuous(Instance *c)
 
 InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, int *terminate)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     /* the states are physical and need no event; an input jump after the
      * solver has evaluated past it does (me_inputs_set), as do the model's
      * own events, through its event indicators */

@@ -152,11 +152,9 @@ int core_compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, Solv
  * parameters) or INST_WARNING (inputs outside the domain, or outputs that
  * would not be finite: the outputs keep their last values rather than turn
  * NaN, and the message says why). */
-void core_me_settle_inputs(DynState *s);
-
 InstStatus core_update_outputs(Instance *c, const char *fn)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     if (!c->s.outputs_dirty) return INST_OK;
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
     if (core_compute_outputs(c, &c->s, &c->s.outputs, &c->s.counters, c->msg, sizeof c->msg) != 0) {

@@ -34,7 +34,7 @@ InstStatus inst_directional_derivative(Instance *c, const char *fn, const unsign
                                        const unsigned knowns[], size_t n_knowns, const double seed[],
                                        double sensitivity[])
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
     const int me = c->s.kind == KIND_MODEL_EXCHANGE;
     /* the point: where the outputs are evaluated, the state as the model

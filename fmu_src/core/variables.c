@@ -13,7 +13,7 @@
 /* The value of a local (a continuous state or its derivative) now. */
 static int local_value(Instance *c, const VarInfo *v, double *value)
 {
-    core_me_settle_inputs(&c->s);
+    core_me_settle_inputs(c);
     EvalPoint p = core_evaluation_point(&c->model, &c->s);
     if (c->s.mode & (MODE_INSTANTIATED | MODE_INIT)) {
         /* the initial state holds only for inputs inside the domain */
@@ -169,32 +169,13 @@ static void store(Instance *c, const VarInfo *v, double value)
 
 /* Model Exchange, inputs set in continuous time.  A master may set them one
  * at a time (fmusim), so they are judged together, when the model is next
- * evaluated or the time moves (me_settle_inputs), against the trajectory
- * before the first of them was set.  Inputs that continue it up to rounding
- * keep it (and its anchor, as in Co-Simulation).  Inputs that jump are a
- * discontinuity the environment's solver must restart at: a master that
- * sets its inputs as it evaluates, forward in time, needs nothing, but one
- * that applies them only at its communication points (fmpy, fmusim) has by
- * then evaluated the model past this instant with the old inputs: only then
- * the FMU asks for a step event (fmi2CompletedIntegratorStep's
- * enterEventMode), at which such masters restart their solver here.  The
- * states are physical and stay as they are. */
+ * evaluated or the time moves (core_me_settle_inputs, model_exchange.c),
+ * against the trajectory before the first of them was set. */
 void core_me_inputs_set(DynState *s, const ModelTrajectory *before)
 {
     if (s->inputs_pending) return;
     s->inputs_pending = 1;
     s->pending_from = *before;
-}
-
-void core_me_settle_inputs(DynState *s)
-{
-    if (!s->inputs_pending) return;
-    s->inputs_pending = 0;
-    if (model_inputs_continue(&s->pending_from, s->time, &s->inputs, core_clock_resolution(s->time))) {
-        s->traj = s->pending_from;
-        return;
-    }
-    if (s->t_evaluated > s->time + core_clock_resolution(s->time)) s->input_jump = 1;
 }
 
 InstStatus inst_set_real(Instance *c, const char *fn, const unsigned vr[], size_t n, const double value[])

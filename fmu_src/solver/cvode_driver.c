@@ -17,6 +17,7 @@
 #include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_dense.h>
 #include <sundials/sundials_version.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -466,4 +467,19 @@ SolverStats solver_stats(const Solver *s)
     st.rhs_evals += s->base.rhs_evals;
     st.jac_evals += s->base.jac_evals;
     return st;
+}
+
+int solver_dense_solve(int n, const double *A, double *b)
+{
+    /* SUNDIALS' dense routines take the matrix by columns */
+    sunrealtype storage[SOLVER_MAX_STATES * SOLVER_MAX_STATES], *columns[SOLVER_MAX_STATES];
+    sunindextype pivots[SOLVER_MAX_STATES];
+    if (n < 1 || n > SOLVER_MAX_STATES) return -1;
+    for (int j = 0; j < n; ++j) {
+        columns[j] = storage + (size_t)j * (size_t)n;
+        for (int i = 0; i < n; ++i) columns[j][i] = A[(size_t)i * (size_t)n + (size_t)j];
+    }
+    if (SUNDlsMat_denseGETRF(columns, n, n, pivots) != 0) return -1;
+    SUNDlsMat_denseGETRS(columns, n, pivots, b);
+    return 0;
 }

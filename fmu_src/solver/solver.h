@@ -95,4 +95,9 @@ SolverTrace solver_trace(const Solver *s);
 SolverStats solver_stats(const Solver *s);
 void solver_clear_stats(Solver *s);
 
+/* Solves A x = b for x (n <= SOLVER_MAX_STATES) with SUNDIALS' dense LU
+ * with partial pivoting: A is row-major and left as it is, b is overwritten
+ * by x.  Returns 0, or -1 if A is singular. */
+int solver_dense_solve(int n, const double *A, double *b);
+
 #endif

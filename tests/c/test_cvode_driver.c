@@ -5,7 +5,8 @@
  * failures CVODE allows itself before it gives up (SUNDIALS' defaults are 7
  * and 10; 0, which CVODE takes as "no limit" for the convergence failures,
  * is outside the instance's range); max_steps bounds the internal steps of
- * one advance. */
+ * one advance.  And the dense solve that Model Exchange's restart estimate
+ * uses (SUNDIALS' LU): a system that needs pivoting, and a singular one. */
 #include <math.h>
 #include <string.h>
 
@@ -152,6 +153,22 @@ int main(void)
         CHECK(strstr(msg, "no progress") != NULL);
         CHECK(p.calls - calls < 100);
         solver_free(s);
+    }
+    /* the dense solve: x = (1, -2, 3) of a system whose first pivot is 0 */
+    {
+        const double A[9] = {0.0, 2.0, 1.0, 1.0, 1.0, 1.0, 4.0, -1.0, 2.0};
+        double b[3] = {0.0 * 1 + 2.0 * -2 + 1.0 * 3, 1.0 - 2.0 + 3.0, 4.0 + 2.0 + 6.0};
+        double A_kept[9];
+        memcpy(A_kept, A, sizeof A);
+        CHECK(solver_dense_solve(3, A, b) == 0);
+        CHECK_CLOSE(b[0], 1.0, 1e-14, 1e-14);
+        CHECK_CLOSE(b[1], -2.0, 1e-14, 1e-14);
+        CHECK_CLOSE(b[2], 3.0, 1e-14, 1e-14);
+        CHECK(memcmp(A, A_kept, sizeof A) == 0);
+        const double singular[4] = {1.0, 2.0, 2.0, 4.0};
+        double c[2] = {1.0, 1.0};
+        CHECK(solver_dense_solve(2, singular, c) == -1);
+        CHECK(solver_dense_solve(SOLVER_MAX_STATES + 1, A, b) == -1);
     }
     return check_report("cvode_driver");
 }

@@ -130,8 +130,14 @@ def last_per_time(res: np.ndarray) -> np.ndarray:
     return res[np.r_[t[1:] != t[:-1], True]]
 
 
+def step_events(res: np.ndarray) -> int:
+    """The events of fmpy's Model Exchange run: the times it recorded twice."""
+    t = res["time"]
+    return int(np.sum(t[1:] == t[:-1]))
+
+
 def run_both(fmu: Path, tab: np.ndarray, t0: float, t1: float, dt: float, rtol: float,
-             params: dict) -> tuple[np.ndarray, np.ndarray, float, float]:
+             params: dict) -> tuple[np.ndarray, np.ndarray, float, float, int]:
     kw = dict(start_time=t0, stop_time=t1, output_interval=dt, input=tab, relative_tolerance=rtol,
               start_values=params, logger=lambda *a: None)
     t = time.perf_counter()
@@ -140,7 +146,7 @@ def run_both(fmu: Path, tab: np.ndarray, t0: float, t1: float, dt: float, rtol: 
     t = time.perf_counter()
     me = simulate_fmu(str(fmu), fmi_type="ModelExchange", output=list(COMPARED) + ["C_DE", *STATES], **kw)
     t_me = time.perf_counter() - t
-    return cs, last_per_time(me), t_cs, t_me
+    return cs, last_per_time(me), t_cs, t_me, step_events(me)
 
 
 def post_jump_bounds(fmi2_path: Path, interface: str, tab: np.ndarray, me: np.ndarray, idx: list[int], dt: float,
@@ -162,11 +168,9 @@ def post_jump_bounds(fmi2_path: Path, interface: str, tab: np.ndarray, me: np.nd
             drv.set_real(now)
             drv.set_states(np.array([me[s][k] for s in STATES]
                                     + list(drv.continuous_states()[1][len(STATES):])))
-            bounds[k] = {}
-            for y in COMPARED:
-                d_x, d_a, d_V = (float(drv.dd([y], [u], [1.0])[0]) for u in ("x", "a", "V_B"))
-                bounds[k][y] = (abs(d_x) * abs(cs_in["x"] - now["x"]) + abs(d_a) * abs(cs_in["a"] - now["a"])
-                                + abs(d_V) * abs(cs_in["V_B"] - now["V_B"]))
+            gaps = {u: abs(cs_in[u] - now[u]) for u in ("x", "a", "V_B")}
+            total = sum(np.abs(drv.dd(COMPARED, [u], [1.0])) * gap for u, gap in gaps.items() if gap > 0.0)
+            bounds[k] = dict(zip(COMPARED, np.broadcast_to(total, len(COMPARED)).tolist()))
     finally:
         drv.free()
     return bounds
@@ -176,18 +180,46 @@ MATRIX = [(case, events, dt, rtol) for case in CASES for events in (False, True)
           for rtol in (1e-4, 1e-6, 1e-8, 1e-10)]
 
 
+R_E = 1e5  # elec.R_E at its default: no case changes it
+
+
+def agreement(cs: np.ndarray, me: np.ndarray, bounds: dict[int, dict[str, float]], jump: list[int],
+              limit: float) -> dict[str, float]:
+    """Asserts each output of ME within `limit` of its range (or magnitude)
+    of CS's, plus 1.5 times the interpolation bound at the points that have
+    one; returns the worst difference elsewhere, of the range."""
+    t = cs["time"]
+    q_diff = np.abs(me["q"] - cs["q"])
+    worst: dict[str, float] = {}
+    for y in COMPARED:
+        # of the output's range or magnitude, whichever is larger (a window's range can be small)
+        span = max(float(np.ptp(cs[y])), float(np.max(np.abs(cs[y]))), 1e-300)
+        allowed = np.full(len(t), limit * span)
+        if y == "i_B":  # the charge's difference carried into the current, with the margin of 1.5
+            allowed += 1.5 * q_diff / (me["C_DE"] * R_E)
+        for k, b in bounds.items():
+            allowed[k] += 1.5 * b[y]
+        diff = np.abs(me[y] - cs[y])
+        k = int(np.argmax(diff / allowed))
+        assert diff[k] <= allowed[k], (f"{y} at t = {t[k]:.6g} s: ME {me[y][k]:.12g}, CS {cs[y][k]:.12g}, "
+                                       f"difference {diff[k]:.3g}, allowed {allowed[k]:.3g}")
+        clean = np.ones(len(t), bool)
+        clean[jump] = False
+        worst[y] = float(np.max(diff[clean]) / span) if clean.any() else 0.0
+    return worst
+
+
 @pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("case,events,dt,rtol", MATRIX,
                          ids=[f"{c}-{'rows' if e else 'sampled'}-{d * 1e3:g}ms-{r:g}" for c, e, d, r in MATRIX])
 def test_stock_fmpy_model_exchange_runs_and_agrees_with_co_simulation(fmu_path, fmi, case, events, dt, rtol):
     motion, volts, params = CASES[case]()
     fmu = fmu_for(f"fmi{fmi}-me", fmu_path)
-    R_E = 1e5  # elec.R_E at its default: no case changes it
     limit = 1e-5 if rtol <= 1e-8 else 100 * rtol
     breaks = sorted(set(motion.breakpoints()) | set(volts.breakpoints()))
     for t0, t1 in windows(motion, volts, dt):
         tab = table(motion, volts, t0, t1, events)
-        cs, me, t_cs, t_me = run_both(fmu, tab, t0, t1, dt, rtol, params)
+        cs, me, t_cs, t_me, n_events = run_both(fmu, tab, t0, t1, dt, rtol, params)
         assert cs["time"][-1] == pytest.approx(t1) and me["time"][-1] == pytest.approx(t1), "a run did not complete"
         assert np.allclose(cs["time"], me["time"], rtol=0, atol=1e-9)
         t = cs["time"]
@@ -195,24 +227,74 @@ def test_stock_fmpy_model_exchange_runs_and_agrees_with_co_simulation(fmu_path, 
         jump = [k for k in range(1, len(t)) if any(t[k - 1] + 1e-9 < b <= t[k] + 1e-9 for b in breaks)]
         jump = sorted(set(jump) | {k + 1 for k in jump if k + 1 < len(t)})
         bounds = post_jump_bounds(fmu_path, f"fmi{fmi}-me", tab, me, jump, dt, params)
-        q_diff = np.abs(me["q"] - cs["q"])
-        worst: dict[str, float] = {}
-        for y in COMPARED:
-            # of the output's range or magnitude, whichever is larger (a window's range can be small)
-            span = max(float(np.ptp(cs[y])), float(np.max(np.abs(cs[y]))), 1e-300)
-            allowed = np.full(len(t), limit * span)
-            if y == "i_B":  # the charge's difference carried into the current, with the margin of 1.5
-                allowed += 1.5 * q_diff / (me["C_DE"] * R_E)
-            for k, b in bounds.items():
-                allowed[k] += 1.5 * b[y]
-            diff = np.abs(me[y] - cs[y])
-            k = int(np.argmax(diff / allowed))
-            assert diff[k] <= allowed[k], (f"{y} at t = {t[k]:.6g} s: ME {me[y][k]:.12g}, CS {cs[y][k]:.12g}, "
-                                           f"difference {diff[k]:.3g}, allowed {allowed[k]:.3g}")
-            clean = np.ones(len(t), bool)
-            clean[jump] = False
-            worst[y] = float(np.max(diff[clean]) / span) if clean.any() else 0.0
+        worst = agreement(cs, me, bounds, jump, limit)
         print(f"FMI {fmi} {case} {'rows' if events else 'sampled'} {dt * 1e3:g} ms rtol {rtol:g} "
               f"[{t0:g}, {t1:g}] s: completed; worst away from jumps "
               + ", ".join(f"{y} {w:.1e}" for y, w in worst.items())
-              + f"; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s ({t_me / t_cs:.2f}x)")
+              + f"; {n_events} step or input events; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s ({t_me / t_cs:.2f}x)")
+
+
+class SineMotion:
+    """x = x0 + A sin(2 pi f t) with its v and a: a smooth drive, no
+    breakpoints (what table() needs of a MotionProfile)."""
+
+    def __init__(self, x0: float, amplitude: float, hz: float) -> None:
+        self.x0, self.amplitude, self.w = x0, amplitude, 2 * math.pi * hz
+
+    def breakpoints(self) -> list[float]:
+        return []
+
+    def state(self, t: float) -> tuple[float, float, float]:
+        A, w = self.amplitude, self.w
+        return self.x0 + A * math.sin(w * t), A * w * math.cos(w * t), -A * w * w * math.sin(w * t)
+
+
+class SineVoltage:
+    """V_B = V0 + A sin(2 pi f t) (what table() needs of a VoltageProfile)."""
+
+    def __init__(self, v0: float, amplitude: float, hz: float) -> None:
+        self.v0, self.amplitude, self.w = v0, amplitude, 2 * math.pi * hz
+
+    def breakpoints(self) -> list[float]:
+        return []
+
+    def value(self, t: float) -> float:
+        return self.v0 + self.amplitude * math.sin(self.w * t)
+
+
+SMOOTH = {
+    "sine-motion": (SineMotion(0.025, 5 * MM, 0.5), VoltageProfile(4000.0)),  # +-5 mm at 0.5 Hz, 4 kV
+    "sine-voltage": (SineMotion(0.025, 0.0, 0.5), SineVoltage(3000.0, 3000.0, 1.0)),  # 0-6 kV at 1 Hz
+}
+SMOOTH_MATRIX = [(case, dt, rtol) for case in SMOOTH for dt in (1e-3, 1e-2) for rtol in (1e-6, 1e-8)]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("case,dt,rtol", SMOOTH_MATRIX,
+                         ids=[f"{c}-{d * 1e3:g}ms-{r:g}" for c, d, r in SMOOTH_MATRIX])
+def test_smooth_drives_need_few_restarts_and_agree_with_co_simulation(fmu_path, fmi, case, dt, rtol):
+    """Fed at its communication points, a smooth input still changes there
+    (fmpy holds V_B and the FMU follows x + v tau + a tau^2 / 2 in between),
+    so Co-Simulation, which reports the end of the step it was fed, and Model
+    Exchange, which reports the outputs at the inputs set there, differ by the
+    interpolation bound at every point.  A step event is asked for only where
+    that change matters to fmpy's CVODE (test_input_jumps_behind_the_solver):
+    a sinusoidal motion sampled every millisecond needs few (46 of 2,000 at
+    rtol 1e-6, none at 1e-8), a
+    sinusoidal voltage (its change of a few volts a millisecond moves the
+    charge by far more than the tolerance) needs one nearly everywhere."""
+    motion, volts = SMOOTH[case]
+    fmu = fmu_for(f"fmi{fmi}-me", fmu_path)
+    t1 = 2.0
+    tab = table(motion, volts, 0.0, t1, False)
+    cs, me, t_cs, t_me, n_events = run_both(fmu, tab, 0.0, t1, dt, rtol, {})
+    assert cs["time"][-1] == pytest.approx(t1) and me["time"][-1] == pytest.approx(t1), "a run did not complete"
+    points = list(range(1, len(cs)))
+    bounds = post_jump_bounds(fmu_path, f"fmi{fmi}-me", tab, me, points, dt, {})
+    worst = agreement(cs, me, bounds, [], 1e-5 if rtol <= 1e-8 else 100 * rtol)
+    if case == "sine-motion" and dt == 1e-3:
+        assert n_events <= 0.05 * len(points), n_events
+    print(f"FMI {fmi} {case} {dt * 1e3:g} ms rtol {rtol:g}: completed; worst "
+          + ", ".join(f"{y} {w:.1e}" for y, w in worst.items())
+          + f"; {n_events} step events in {len(points)} points; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s "
+          f"({t_me / t_cs:.2f}x)")
