@@ -167,25 +167,59 @@ def sweep_benchmark(runs: int = 100) -> list[str]:
     return lines
 
 
+def _sampled_table(dt: float) -> np.ndarray:
+    """The default work cycle's inputs sampled every dt: no repeated-time
+    rows, so the jumps of V_B and of a fall between two samples."""
+    motion, volts, _ = work_cycle_profiles()
+    grid = np.arange(0.0, motion.end_time + 0.5 * dt, dt)
+    rows = [(t, volts.value(float(t)), *motion.state(float(t))) for t in grid]
+    return np.array(rows, dtype=[("time", float), ("V_B", float), ("x", float), ("v", float), ("a", float)])
+
+
 def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
     """Microseconds per step of fmpy.simulate_fmu fed the same inputs."""
     from fmpy import simulate_fmu
 
-    motion, volts, _ = work_cycle_profiles()
-    t_end = motion.end_time
-    grid = np.arange(0.0, t_end + 0.5 * dt, dt)
-    rows = []
-    for t in grid:
-        x, v, a = motion.state(float(t))
-        rows.append((t, volts.value(float(t)), x, v, a))
-    signals = np.array(rows, dtype=[("time", float), ("V_B", float), ("x", float), ("v", float), ("a", float)])
+    signals = _sampled_table(dt)
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        simulate_fmu(str(default_fmu_path()), stop_time=t_end, output_interval=dt, input=signals,
-                     relative_tolerance=1e-6, output=["F_a", "F_f"], logger=_silent)
+        simulate_fmu(str(default_fmu_path()), stop_time=float(signals["time"][-1]), output_interval=dt,
+                     input=signals, relative_tolerance=1e-6, output=["F_a", "F_f"], logger=_silent)
         times.append(time.perf_counter() - t0)
-    return 1e6 * statistics.median(times) / (len(grid) - 1), len(grid) - 1
+    return 1e6 * statistics.median(times) / (len(signals) - 1), len(signals) - 1
+
+
+def model_exchange_versus_co_simulation(repeats: int) -> list[str]:
+    """Stock fmpy's Model Exchange run against its Co-Simulation run of the
+    same FMU fed the same table (the default work cycle, sampled or with
+    repeated-time rows at the switches): the medians of their wall times,
+    their ratio, and the step or input events of the ME run (the times it
+    recorded twice)."""
+    from fmpy import simulate_fmu
+
+    motion, volts, _ = work_cycle_profiles()
+    lines = []
+    for dt, rtol in ((1e-3, 1e-6), (1e-2, 1e-6), (1e-2, 1e-8)):
+        with Actuator() as act:
+            rows = act.input_table(motion, volts, dt=dt)
+        for name, tab in (("sampled", _sampled_table(dt)), ("rows", rows)):
+            seconds: dict[str, list[float]] = {"CoSimulation": [], "ModelExchange": []}
+            events = 0
+            for _ in range(repeats):
+                for kind in seconds:
+                    t0 = time.perf_counter()
+                    res = simulate_fmu(str(default_fmu_path()), fmi_type=kind, stop_time=float(tab["time"][-1]),
+                                       output_interval=dt, input=tab, relative_tolerance=rtol,
+                                       output=["F_f"], logger=_silent)
+                    seconds[kind].append(time.perf_counter() - t0)
+                    if kind == "ModelExchange":
+                        events = int(np.sum(res["time"][1:] == res["time"][:-1]))
+            cs, me = (statistics.median(seconds[k]) for k in ("CoSimulation", "ModelExchange"))
+            lines.append(f"  {name:7s} table, {dt * 1e3:2g} ms, rtol {rtol:g}: ME {me:6.2f} s, CS {cs:6.2f} s, "
+                         f"ME/CS {me / cs:4.2f} (median of {repeats}); {events} events in ME's "
+                         f"{len(res) - events} points")
+    return lines
 
 
 def twin_versus_fmu(dt: float, repeats: int, c_ns: float | None) -> str:
@@ -268,6 +302,8 @@ def main(args: argparse.Namespace) -> int:
     for dt in (1e-3, 1e-2):
         us, n = fmpy_simulate(dt, max(1, repeats // 2))
         print(f"  fmpy.simulate_fmu (for comparison), dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
+    print("\n== stock fmpy: Model Exchange against Co-Simulation on the same table (default work cycle, FMI 2)")
+    print("\n".join(model_exchange_versus_co_simulation(max(1, min(repeats, 3)))))
     print("\n== the FMU against the scipy reference of the same cycle")
     print(twin_versus_fmu(1e-3, max(1, min(repeats, 3)), c_ns.get(1e-3)))
     if getattr(args, "sweep", True):
