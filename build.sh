@@ -225,6 +225,8 @@ bench)
         DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends valgrind >"$LOGS/apt-valgrind.log" 2>&1 \
             || fail_with_log "apt-get install valgrind" "$LOGS/apt-valgrind.log"; }
     "$PY" -m deasim bench --fit
+    say "== stock fmpy: Model Exchange against Co-Simulation over the ME test's matrix (FMI 2)"
+    "$PY" bench/fmpy_model_exchange.py --fmi 2
     ;;
 *)
     say "usage: $0 [build|demo|test|test-fast|bench]"; exit 2

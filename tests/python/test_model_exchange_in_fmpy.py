@@ -184,13 +184,15 @@ R_E = 1e5  # elec.R_E at its default: no case changes it
 
 
 def agreement(cs: np.ndarray, me: np.ndarray, bounds: dict[int, dict[str, float]], jump: list[int],
-              limit: float) -> dict[str, float]:
+              limit: float) -> tuple[dict[str, float], float]:
     """Asserts each output of ME within `limit` of its range (or magnitude)
     of CS's, plus 1.5 times the interpolation bound at the points that have
-    one; returns the worst difference elsewhere, of the range."""
+    one; returns the worst difference elsewhere, of the range, and the largest
+    fraction of the allowance used anywhere."""
     t = cs["time"]
     q_diff = np.abs(me["q"] - cs["q"])
     worst: dict[str, float] = {}
+    used = 0.0
     for y in COMPARED:
         # of the output's range or magnitude, whichever is larger (a window's range can be small)
         span = max(float(np.ptp(cs[y])), float(np.max(np.abs(cs[y]))), 1e-300)
@@ -201,12 +203,13 @@ def agreement(cs: np.ndarray, me: np.ndarray, bounds: dict[int, dict[str, float]
             allowed[k] += 1.5 * b[y]
         diff = np.abs(me[y] - cs[y])
         k = int(np.argmax(diff / allowed))
+        used = max(used, float(diff[k] / allowed[k]))
         assert diff[k] <= allowed[k], (f"{y} at t = {t[k]:.6g} s: ME {me[y][k]:.12g}, CS {cs[y][k]:.12g}, "
                                        f"difference {diff[k]:.3g}, allowed {allowed[k]:.3g}")
         clean = np.ones(len(t), bool)
         clean[jump] = False
         worst[y] = float(np.max(diff[clean]) / span) if clean.any() else 0.0
-    return worst
+    return worst, used
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
@@ -227,11 +230,11 @@ def test_stock_fmpy_model_exchange_runs_and_agrees_with_co_simulation(fmu_path, 
         jump = [k for k in range(1, len(t)) if any(t[k - 1] + 1e-9 < b <= t[k] + 1e-9 for b in breaks)]
         jump = sorted(set(jump) | {k + 1 for k in jump if k + 1 < len(t)})
         bounds = post_jump_bounds(fmu_path, f"fmi{fmi}-me", tab, me, jump, dt, params)
-        worst = agreement(cs, me, bounds, jump, limit)
+        worst, used = agreement(cs, me, bounds, jump, limit)
         print(f"FMI {fmi} {case} {'rows' if events else 'sampled'} {dt * 1e3:g} ms rtol {rtol:g} "
               f"[{t0:g}, {t1:g}] s: completed; worst away from jumps "
               + ", ".join(f"{y} {w:.1e}" for y, w in worst.items())
-              + f"; {n_events} step or input events; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s ({t_me / t_cs:.2f}x)")
+              + f"; {used:.0%} of the allowance used at most; {n_events} step or input events; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s ({t_me / t_cs:.2f}x)")
 
 
 class SineMotion:
@@ -291,10 +294,14 @@ def test_smooth_drives_need_few_restarts_and_agree_with_co_simulation(fmu_path, 
     assert cs["time"][-1] == pytest.approx(t1) and me["time"][-1] == pytest.approx(t1), "a run did not complete"
     points = list(range(1, len(cs)))
     bounds = post_jump_bounds(fmu_path, f"fmi{fmi}-me", tab, me, points, dt, {})
-    worst = agreement(cs, me, bounds, [], 1e-5 if rtol <= 1e-8 else 100 * rtol)
+    worst, used = agreement(cs, me, bounds, [], 1e-5 if rtol <= 1e-8 else 100 * rtol)
     if case == "sine-motion" and dt == 1e-3:
         assert n_events <= 0.05 * len(points), n_events
-    print(f"FMI {fmi} {case} {dt * 1e3:g} ms rtol {rtol:g}: completed; worst "
+    # every point has an interpolation bound here (the inputs change at each), so the
+    # worst difference of the range includes it: i_B = (V_B - q / C_DE) / R_E follows
+    # V_B at once, so ME's V_B, set a point ahead of the one CS held, moves it by many
+    # times its own small range (the charging current), all of it within the bound
+    print(f"FMI {fmi} {case} {dt * 1e3:g} ms rtol {rtol:g}: completed; worst of the range "
           + ", ".join(f"{y} {w:.1e}" for y, w in worst.items())
-          + f"; {n_events} step events in {len(points)} points; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s "
+          + f"; {used:.0%} of the allowance used at most; {n_events} step events in {len(points)} points; wall time ME {t_me:.2f} s, CS {t_cs:.2f} s "
           f"({t_me / t_cs:.2f}x)")
