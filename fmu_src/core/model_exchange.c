@@ -245,12 +245,13 @@ InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, in
 {
     core_me_settle_inputs(c);
     /* the states are physical and need no event; an input jump after the
-     * solver has evaluated past it does (me_inputs_set), as do the model's
+     * solver has evaluated past it does when it matters to the solver's error
+     * control (core_me_settle_inputs, jump_needs_restart), as do the model's
      * own events, through its event indicators */
     *enter_event_mode = c->s.input_jump;
     if (*enter_event_mode)
         LOG_EVENT(c, "t = %s s: a step event: the inputs jumped after the solver had evaluated the model past "
-                     "this instant",
+                     "this instant, by more than its error control absorbs",
                   TXT_NUM(c->s.time));
     *terminate = 0;
     c->s.outputs_dirty = 1;
