@@ -15,44 +15,15 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
-import time
 from pathlib import Path
-
-import numpy as np
-from fmpy import read_model_description, simulate_fmu
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 
 from fmi_driver import fmu_for  # noqa: E402
-from test_model_exchange_in_fmpy import CASES, MATRIX, step_events, table, windows  # noqa: E402
+from test_model_exchange_in_fmpy import CASES, MATRIX, table, windows  # noqa: E402
 
 from deasim.runtime.resources import default_fmu_path  # noqa: E402
-
-
-def timed_runs(fmu: Path, tabs: list[tuple[float, float, np.ndarray]], dt: float, rtol: float, params: dict,
-               repeats: int) -> tuple[list[float], list[float], int]:
-    """CS's and ME's wall times over the windows, for each of `repeats`
-    rounds (CS then ME on each window: a pair sees the same machine) after
-    one round not counted, and ME's events."""
-    md = read_model_description(str(fmu))
-    cs, me = [0.0] * repeats, [0.0] * repeats
-    events = 0
-    for r in range(-1, repeats):  # round -1 warms up
-        for t0, t1, tab in tabs:
-            kw = dict(start_time=t0, stop_time=t1, output_interval=dt, input=tab, relative_tolerance=rtol,
-                      start_values=params, output=["F_f"], model_description=md, logger=lambda *a: None)
-            start = time.perf_counter()
-            simulate_fmu(str(fmu), fmi_type="CoSimulation", **kw)
-            t_cs = time.perf_counter() - start
-            start = time.perf_counter()
-            res = simulate_fmu(str(fmu), fmi_type="ModelExchange", **kw)
-            t_me = time.perf_counter() - start
-            if r < 0:
-                events += step_events(res)
-            else:
-                cs[r] += t_cs
-                me[r] += t_me
-    return cs, me, events
+from deasim.tools.bench import fmpy_pairs  # noqa: E402
 
 
 def main() -> int:
@@ -68,7 +39,7 @@ def main() -> int:
     for case, events, dt, rtol in MATRIX:
         motion, volts, params = CASES[case]()
         tabs = [(t0, t1, table(motion, volts, t0, t1, events)) for t0, t1 in windows(motion, volts, dt)]
-        cs, me, n_events = timed_runs(fmu, tabs, dt, rtol, params, args.repeats)
+        cs, me, n_events = fmpy_pairs(fmu, tabs, dt, rtol, params, args.repeats)
         ratio = statistics.median(m / c for m, c in zip(me, cs))
         ratios.append(ratio)
         print(f"| {case} | {'rows' if events else 'sampled'} | {dt * 1e3:g} ms | {rtol:g} | "

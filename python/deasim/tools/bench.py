@@ -190,35 +190,52 @@ def fmpy_simulate(dt: float, repeats: int) -> tuple[float, int]:
     return 1e6 * statistics.median(times) / (len(signals) - 1), len(signals) - 1
 
 
+def fmpy_pairs(fmu: Path, windows: list[tuple[float, float, np.ndarray]], dt: float, rtol: float,
+               params: dict[str, object], repeats: int) -> tuple[list[float], list[float], int]:
+    """Stock fmpy's Co-Simulation and Model Exchange runs of one FMU fed the
+    same tables (t0, t1, table) at output interval dt and tolerance rtol:
+    each round runs CS then ME on every window, so that a pair sees the same
+    machine; one round warms up.  Returns each counted round's CS and ME wall
+    times over the windows, and ME's events (the times it recorded twice)."""
+    from fmpy import read_model_description, simulate_fmu
+
+    md = read_model_description(str(fmu))
+    cs, me = [0.0] * repeats, [0.0] * repeats
+    events = 0
+    for r in range(-1, repeats):  # round -1 warms up
+        for t0, t1, tab in windows:
+            kw = dict(start_time=t0, stop_time=t1, output_interval=dt, input=tab, relative_tolerance=rtol,
+                      start_values=params, output=["F_f"], model_description=md, logger=_silent)
+            start = time.perf_counter()
+            simulate_fmu(str(fmu), fmi_type="CoSimulation", **kw)
+            t_cs = time.perf_counter() - start
+            start = time.perf_counter()
+            res = simulate_fmu(str(fmu), fmi_type="ModelExchange", **kw)
+            t_me = time.perf_counter() - start
+            if r < 0:
+                events += int(np.sum(res["time"][1:] == res["time"][:-1]))
+            else:
+                cs[r] += t_cs
+                me[r] += t_me
+    return cs, me, events
+
+
 def model_exchange_versus_co_simulation(repeats: int) -> list[str]:
     """Stock fmpy's Model Exchange run against its Co-Simulation run of the
     same FMU fed the same table (the default work cycle, sampled or with
     repeated-time rows at the switches): the medians of their wall times,
-    their ratio, and the step or input events of the ME run (the times it
-    recorded twice)."""
-    from fmpy import simulate_fmu
-
+    the median of their ratio round by round, and the ME run's events."""
     motion, volts, _ = work_cycle_profiles()
     lines = []
-    for dt, rtol in ((1e-3, 1e-6), (1e-2, 1e-6), (1e-2, 1e-8)):
-        with Actuator() as act:
-            rows = act.input_table(motion, volts, dt=dt)
-        for name, tab in (("sampled", _sampled_table(dt)), ("rows", rows)):
-            seconds: dict[str, list[float]] = {"CoSimulation": [], "ModelExchange": []}
-            events = 0
-            for _ in range(repeats):
-                for kind in seconds:
-                    t0 = time.perf_counter()
-                    res = simulate_fmu(str(default_fmu_path()), fmi_type=kind, stop_time=float(tab["time"][-1]),
-                                       output_interval=dt, input=tab, relative_tolerance=rtol,
-                                       output=["F_f"], logger=_silent)
-                    seconds[kind].append(time.perf_counter() - t0)
-                    if kind == "ModelExchange":
-                        events = int(np.sum(res["time"][1:] == res["time"][:-1]))
-            cs, me = (statistics.median(seconds[k]) for k in ("CoSimulation", "ModelExchange"))
-            lines.append(f"  {name:7s} table, {dt * 1e3:2g} ms, rtol {rtol:g}: ME {me:6.2f} s, CS {cs:6.2f} s, "
-                         f"ME/CS {me / cs:4.2f} (median of {repeats}); {events} events in ME's "
-                         f"{len(res) - events} points")
+    with Actuator() as act:
+        for dt, rtol in ((1e-3, 1e-6), (1e-2, 1e-6), (1e-2, 1e-8)):
+            for name, tab in (("sampled", _sampled_table(dt)), ("rows", act.input_table(motion, volts, dt=dt))):
+                t_end = float(tab["time"][-1])
+                cs, me, events = fmpy_pairs(default_fmu_path(), [(0.0, t_end, tab)], dt, rtol, {}, repeats)
+                ratio = statistics.median(m / c for m, c in zip(me, cs))
+                lines.append(f"  {name:7s} table, {dt * 1e3:2g} ms, rtol {rtol:g}: ME {statistics.median(me):6.2f} s, "
+                             f"CS {statistics.median(cs):6.2f} s, ME/CS {ratio:4.2f} (median of {repeats} pairs); "
+                             f"{events} events in {round(t_end / dt)} intervals")
     return lines
 
 
