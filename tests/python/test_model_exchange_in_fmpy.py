@@ -184,13 +184,17 @@ R_E = 1e5  # elec.R_E at its default: no case changes it
 
 
 def agreement(cs: np.ndarray, me: np.ndarray, bounds: dict[int, dict[str, float]], jump: list[int],
-              limit: float) -> tuple[dict[str, float], float]:
-    """Asserts each output of ME within `limit` of its range (or magnitude)
-    of CS's, plus 1.5 times the interpolation bound at the points that have
-    one; returns the worst difference elsewhere, of the range, and the largest
-    fraction of the allowance used anywhere."""
+              rtol: float) -> tuple[dict[str, float], float]:
+    """Asserts each output of ME within 1e-5 of its range (or magnitude) of
+    CS's at rtol <= 1e-8, 100 rtol at looser ones (BDF's global error for a
+    per-step tolerance), plus 1.5 times the interpolation bound at the points
+    that have one; returns the worst difference elsewhere (away from `jump`),
+    of the range, and the largest fraction of the allowance used anywhere."""
+    limit = 1e-5 if rtol <= 1e-8 else 100 * rtol
     t = cs["time"]
     q_diff = np.abs(me["q"] - cs["q"])
+    clean = np.ones(len(t), bool)
+    clean[jump] = False
     worst: dict[str, float] = {}
     used = 0.0
     for y in COMPARED:
@@ -206,8 +210,6 @@ def agreement(cs: np.ndarray, me: np.ndarray, bounds: dict[int, dict[str, float]
         used = max(used, float(diff[k] / allowed[k]))
         assert diff[k] <= allowed[k], (f"{y} at t = {t[k]:.6g} s: ME {me[y][k]:.12g}, CS {cs[y][k]:.12g}, "
                                        f"difference {diff[k]:.3g}, allowed {allowed[k]:.3g}")
-        clean = np.ones(len(t), bool)
-        clean[jump] = False
         worst[y] = float(np.max(diff[clean]) / span) if clean.any() else 0.0
     return worst, used
 
@@ -218,7 +220,6 @@ def agreement(cs: np.ndarray, me: np.ndarray, bounds: dict[int, dict[str, float]
 def test_stock_fmpy_model_exchange_runs_and_agrees_with_co_simulation(fmu_path, fmi, case, events, dt, rtol):
     motion, volts, params = CASES[case]()
     fmu = fmu_for(f"fmi{fmi}-me", fmu_path)
-    limit = 1e-5 if rtol <= 1e-8 else 100 * rtol
     breaks = sorted(set(motion.breakpoints()) | set(volts.breakpoints()))
     for t0, t1 in windows(motion, volts, dt):
         tab = table(motion, volts, t0, t1, events)
@@ -230,7 +231,7 @@ def test_stock_fmpy_model_exchange_runs_and_agrees_with_co_simulation(fmu_path, 
         jump = [k for k in range(1, len(t)) if any(t[k - 1] + 1e-9 < b <= t[k] + 1e-9 for b in breaks)]
         jump = sorted(set(jump) | {k + 1 for k in jump if k + 1 < len(t)})
         bounds = post_jump_bounds(fmu_path, f"fmi{fmi}-me", tab, me, jump, dt, params)
-        worst, used = agreement(cs, me, bounds, jump, limit)
+        worst, used = agreement(cs, me, bounds, jump, rtol)
         print(f"FMI {fmi} {case} {'rows' if events else 'sampled'} {dt * 1e3:g} ms rtol {rtol:g} "
               f"[{t0:g}, {t1:g}] s: completed; worst away from jumps "
               + ", ".join(f"{y} {w:.1e}" for y, w in worst.items())
@@ -283,9 +284,9 @@ def test_smooth_drives_need_few_restarts_and_agree_with_co_simulation(fmu_path, 
     interpolation bound at every point.  A step event is asked for only where
     that change matters to fmpy's CVODE (test_input_jumps_behind_the_solver):
     a sinusoidal motion sampled every millisecond needs few (46 of 2,000 at
-    rtol 1e-6, none at 1e-8), a
-    sinusoidal voltage (its change of a few volts a millisecond moves the
-    charge by far more than the tolerance) needs one nearly everywhere."""
+    rtol 1e-6, none at 1e-8), a sinusoidal voltage (its change of a few volts
+    a millisecond moves the charge by far more than the tolerance) needs one
+    nearly everywhere."""
     motion, volts = SMOOTH[case]
     fmu = fmu_for(f"fmi{fmi}-me", fmu_path)
     t1 = 2.0
@@ -294,7 +295,7 @@ def test_smooth_drives_need_few_restarts_and_agree_with_co_simulation(fmu_path, 
     assert cs["time"][-1] == pytest.approx(t1) and me["time"][-1] == pytest.approx(t1), "a run did not complete"
     points = list(range(1, len(cs)))
     bounds = post_jump_bounds(fmu_path, f"fmi{fmi}-me", tab, me, points, dt, {})
-    worst, used = agreement(cs, me, bounds, [], 1e-5 if rtol <= 1e-8 else 100 * rtol)
+    worst, used = agreement(cs, me, bounds, [], rtol)
     if case == "sine-motion" and dt == 1e-3:
         assert n_events <= 0.05 * len(points), n_events
     # every point has an interpolation bound here (the inputs change at each), so the
