@@ -558,6 +558,35 @@ def value_of(drv: Driver, name: str) -> float:
     return drv.get(name)
 
 
+def central_difference(drv: Driver, unknown: str, known: str, input_step: float | None = None) -> float:
+    """d unknown / d known by a central difference of what the FMU gives when
+    the known is set: an input, by input_step, or (Model Exchange) a
+    continuous state, by a millionth of its magnitude or nominal; the charge
+    by a thousandth of itself (every quantity is linear or quadratic in it,
+    so the difference is exact for a step far above rounding)."""
+    states = [d.derivative.name for d in drv.derivatives]
+    vals = []
+    if known not in states:
+        assert input_step is not None, f"{known} is an input: give its step"
+        base = drv.get(known)
+        for sgn in (1, -1):
+            drv.set_real({known: base + sgn * input_step})
+            vals.append(value_of(drv, unknown))
+        drv.set_real({known: base})
+        return (vals[0] - vals[1]) / (2 * input_step)
+    i = states.index(known)
+    _, x = drv.continuous_states()
+    _, nominal = drv.nominals()
+    h = 1e-3 * abs(drv.get("q")) if known == "state.q" else 1e-6 * max(abs(x[i]), nominal[i])
+    for sgn in (1, -1):
+        xx = x.copy()
+        xx[i] += sgn * h
+        drv.set_states(xx)
+        vals.append(value_of(drv, unknown))
+    drv.set_states(x)
+    return (vals[0] - vals[1]) / (2 * h)
+
+
 # FMI 2.0 Co-Simulation, the interface most FMI tests use, with its historical
 # names (guid, kind 1 by default)
 class RawFMU(Driver):

@@ -19,7 +19,8 @@ from scipy.optimize import brentq, curve_fit
 from deasim.runtime.load import ForceProfile, LoadActuator
 from deasim.runtime.model_exchange import InputPoint, run_model_exchange
 from deasim.runtime.profiles import VoltageProfile
-from fmi_driver import INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for, value_of
+from fmi_driver import (INTERFACES, OK, WARNING, Driver, binary_of, central_difference, declared_dependencies,
+                        fmu_for, value_of)
 
 LOAD_ONLY = ("x_start", "load.m", "load.k", "load.x0", "load.c", "load.F0", "stop.x_min", "stop.x_max", "stop.e")
 FILM_OUTPUTS = ("F_a", "F_f", "F_ve", "F_em", "F_s", "q", "V_DE", "i_B", "C_DE", "lambda", "E_field")
@@ -327,34 +328,11 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
         knowns = ["V_B", "F_ext"] + (states if drv.me else [])
         real = {v.name for v in drv.md.modelVariables if v.type in ("Real", "Float64")}
         unknowns = [u for u in deps if u in real and (drv.me or not u.startswith("der("))]
-        if drv.me:
-            _, x0 = drv.continuous_states()
-            _, nominal = drv.nominals()
         checked = 0
         for u in unknowns:
             for kn in knowns:
                 analytic = float(drv.dd([u], [kn], [1.0])[0])
-                if kn in ("V_B", "F_ext"):
-                    base = drv.get(kn)
-                    h = 1.0 if kn == "V_B" else 1e-4
-                    vals = []
-                    for s in (1, -1):
-                        drv.set_real({kn: base + s * h})
-                        vals.append(value_of(drv, u))
-                    drv.set_real({kn: base})
-                else:
-                    i = states.index(kn)
-                    h = 1e-6 * max(abs(x0[i]), nominal[i])
-                    if kn == "state.q":
-                        h = 1e-3 * abs(drv.get("q"))
-                    vals = []
-                    for s in (1, -1):
-                        xx = x0.copy()
-                        xx[i] += s * h
-                        drv.set_states(xx)
-                        vals.append(value_of(drv, u))
-                    drv.set_states(x0)
-                fd = (vals[0] - vals[1]) / (2 * h)
+                fd = central_difference(drv, u, kn, {"V_B": 1.0, "F_ext": 1e-4}.get(kn))
                 scale = max(abs(fd), abs(analytic))
                 if kn not in deps[u]:
                     assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(value_of(drv, u))), \

@@ -19,8 +19,8 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from deasim import Actuator, MotionProfile, VoltageProfile
-from fmi_driver import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, declared_dependencies, fmu_for,
-                            value_of)
+from fmi_driver import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, central_difference,
+                        declared_dependencies, fmu_for)
 from deasim.runtime.resources import default_parameters
 
 PARAMS = default_parameters()
@@ -145,6 +145,11 @@ def test_fmi3_co_simulation_equals_fmi2_bit_for_bit(fmu_path, fmu3):
 KNOWN_STEP = {"V_B": 1.0, "x": 1e-8, "v": 1e-6, "a": 1e-4}
 
 
+def input_step(drv: Driver, known: str) -> float:
+    """The central difference's step of an input: V_B's relative to its value."""
+    return KNOWN_STEP[known] * max(1.0, abs(drv.get(known))) if known == "V_B" else KNOWN_STEP[known]
+
+
 def point(drv: Driver, V: float = 4500.0) -> None:
     """An instance mid-run: moving, charged, the film relaxing, the frame deflected."""
     assert drv.init(inputs={"x": 0.018, "V_B": 0.0}) == OK
@@ -155,35 +160,6 @@ def point(drv: Driver, V: float = 4500.0) -> None:
         t += 0.05
     x = 0.018 + 2e-3 * t + 0.5e-2 * t * t
     drv.set_real({"x": x, "v": 2e-3 + 1e-2 * t, "a": 1e-2, "V_B": V})
-
-
-def central_difference(drv: Driver, unknown: str, known: str, state_index: int | None) -> float:
-    """d unknown / d known by a central difference of what the FMU gives
-    when the known is set (an input) or the state is set (Model Exchange)."""
-    if state_index is None:
-        base = drv.get(known)
-        h = KNOWN_STEP[known] * max(1.0, abs(base)) if known == "V_B" else KNOWN_STEP[known]
-        vals = []
-        for sgn in (1, -1):
-            drv.set_real({known: base + sgn * h})
-            vals.append(value_of(drv, unknown))
-        drv.set_real({known: base})
-        return (vals[0] - vals[1]) / (2 * h)
-    _, x = drv.continuous_states()
-    _, nominal = drv.nominals()
-    h = 1e-6 * max(abs(x[state_index]), nominal[state_index])
-    if drv.derivatives[state_index].derivative.name == "state.q":
-        # every quantity is linear or quadratic in the charge: the central
-        # difference is exact for a step far above rounding, a thousandth of the charge
-        h = 1e-3 * abs(drv.get("q"))
-    vals = []
-    for sgn in (1, -1):
-        xx = x.copy()
-        xx[state_index] += sgn * h
-        drv.set_states(xx)
-        vals.append(value_of(drv, unknown))
-    drv.set_states(x)
-    return (vals[0] - vals[1]) / (2 * h)
 
 
 @pytest.mark.parametrize("interface", INTERFACES)
@@ -201,7 +177,7 @@ def test_directional_derivatives_are_the_finite_differences_and_agree_with_model
         for u in unknowns:
             for k in knowns:
                 analytic = float(drv.dd([u], [k], [1.0])[0])
-                fd = central_difference(drv, u, k, states.index(k) if k in states else None)
+                fd = central_difference(drv, u, k, None if k in states else input_step(drv, k))
                 declared = k in deps[u]
                 scale = max(abs(fd), abs(analytic))
                 if not declared:
