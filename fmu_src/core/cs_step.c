@@ -159,7 +159,7 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         if (model_event(&c->model, &tr, clock_start, s->rtol, s->y, &s->ref))
             LOG_EVENT(c, "t = %s s: an event of the model at the inputs' jump", TXT_NUM(s->time));
         if (restart_solver(c, fn, clock_start, s->y, &s->ref, &lim) != INST_OK) return INST_ERROR;
-        LOG_EVENT(c, "t = %s s: solver restarted (inputs discontinuous or state restored)", TXT_NUM(s->time));
+        LOG_RESTART(c, "t = %s s: solver restarted (inputs discontinuous or state restored)", TXT_NUM(s->time));
         s->restart_pending = 0;
     }
     double y[MODEL_NSTATES];

@@ -54,7 +54,7 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
     if ((s->kind == KIND_CO_SIMULATION && (s->mode & me_modes)) || (s->kind == KIND_MODEL_EXCHANGE && (s->mode & cs_modes)))
         return snprintf(msg, len, "mode '%s' does not belong to its interface", inst_mode_name((InstMode)s->mode)), -1;
     const int flags[] = {s->stop_time_defined, s->outputs_dirty, s->stale_warned, s->restart_pending, s->terminated,
-                         s->input_jump, s->inputs_pending};
+                         s->input_jump, s->inputs_pending, s->stiffness_ref_set};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; ++i)
         if (!is_flag(flags[i])) return snprintf(msg, len, "flag %zu = %d is neither false nor true", i, flags[i]), -1;
     if (s->warn_flags > 0xffu) return snprintf(msg, len, "its warning flags %u are out of range", s->warn_flags), -1;
@@ -76,6 +76,9 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
         return snprintf(msg, len, "its output time %g s or last step %g s is out of range", s->tau_out, s->last_h), -1;
     for (int i = 0; i < MODEL_NSTATES; ++i)
         if (!isfinite(s->y[i])) return snprintf(msg, len, "state %d = %g is not finite", i, s->y[i]), -1;
+    for (int i = 0; i < MODEL_NSTATES; ++i)
+        if (!isfinite(s->stiffness_ref[i]))
+            return snprintf(msg, len, "stiffness reference %d = %g is not finite", i, s->stiffness_ref[i]), -1;
     for (size_t i = 0; i < core_nvars; ++i) {
         const VarInfo *v = &core_var_table[i];
         if (v->causality == VC_INPUT || v->causality == VC_LOCAL) continue;

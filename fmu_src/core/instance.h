@@ -32,7 +32,9 @@ typedef enum {
 
 /* Log categories, the same table for the runtime and both model descriptions. */
 #define INST_LOG_CATEGORIES(C)                                                                    \
-    C(LOG_EVENTS, "logEvents", "Solver restarts, events and early returns")                       \
+    C(LOG_EVENTS, "logEvents", "Events, step events and early returns")                           \
+    C(LOG_RESTARTS, "logSolverRestarts",                                                          \
+      "Co-Simulation's solver restarts at input discontinuities (one per such step: off unless named)") \
     C(LOG_WARNING, "logStatusWarning", "Breakdown field, lost film tension, inputs outside the domain") \
     C(LOG_DISCARD, "logStatusDiscard", "Steps refused or failed (the FMU stays at the step's start)")  \
     C(LOG_ERROR, "logStatusError", "Refused calls, parameters and states")                        \
@@ -146,8 +148,8 @@ size_t inst_number_of_event_indicators(void);
 InstStatus inst_enter_event_mode(Instance *c);
 /* The event update: whether the continuous states changed (they are
  * re-expressed when the inputs jumped), and the other flags. */
-InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate, int *next_time_defined,
-                                double *next_time);
+InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_changed, int *terminate,
+                                int *next_time_defined, double *next_time);
 InstStatus inst_enter_continuous(Instance *c);
 InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, int *terminate);
 

@@ -57,6 +57,9 @@ void core_log_message(Instance *c, InstStatus status, int category, const char *
 #define LOG_DISCARD(c, ...) core_log_message((c), INST_DISCARD, LOG_DISCARD, __VA_ARGS__)
 #define LOG_WARN(c, ...) core_log_message((c), INST_WARNING, LOG_WARNING, __VA_ARGS__)
 #define LOG_EVENT(c, ...) core_log_message((c), INST_OK, LOG_EVENTS, __VA_ARGS__)
+/* routine solver work, repeated at every step whose inputs jump: only for a
+ * user who names its category (or logAll), never from loggingOn alone */
+#define LOG_RESTART(c, ...) core_log_message((c), INST_OK, LOG_RESTARTS, __VA_ARGS__)
 const VarInfo *core_find_var(unsigned vr);
 /* Where a stored variable lives in a state (NULL for the computed locals). */
 char *core_var_address(DynState *s, const VarInfo *v);

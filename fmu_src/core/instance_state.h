@@ -38,6 +38,11 @@ typedef struct {
     int input_jump;
     int inputs_pending;           /* inputs set since the model was last evaluated */
     ModelTrajectory pending_from; /* the trajectory before the first of them */
+    /* Model Exchange: the diagonal of the states' Jacobian where the
+     * environment's solver last restarted (stiffness_ref_set), against which
+     * a completed step judges how far the stiffness has moved since */
+    double stiffness_ref[MODEL_NSTATES];
+    int stiffness_ref_set;
     int terminated;
     unsigned warn_flags; /* the model's warnings, for one per crossing */
     double last_successful_time;

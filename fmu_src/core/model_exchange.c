@@ -194,6 +194,50 @@ InstStatus inst_get_event_indicators(Instance *c, const char *fn, double z[], si
     return INST_OK;
 }
 
+/* Whether the states' own rates of decay have moved, since the
+ * environment's solver last restarted, by more than its Newton iteration
+ * follows.  An implicit master (CVODE's BDF in fmpy, fmusim, Dymola's DASSL)
+ * keeps the Jacobian it computed, for up to 50 steps in CVODE, and accepts
+ * a step after one Newton iteration when the first correction is small.
+ * With the Newton matrix I - gamma J_old and the true J, the iteration
+ * contracts by |(J - J_old) / J_old| on a stiff state (gamma |J| >> 1).  The
+ * charge's rate, -(1/R_E + 1/R_L) / C_DE(x), moves with the capacitance,
+ * which grows as lambda^2 along the stroke: on a steady ramp from 14 to 36
+ * mm, 6.6 times.  Measured in stock fmpy 0.3.32 (ramp at 5 mm/s, 4 kV, rtol
+ * 1e-6): one Jacobian evaluation from 0 to 3.35 s while steps grew to the
+ * 0.16 s limit, one Newton iteration per step, the step's correction only
+ * C_old / C of what it should be, so the charge kept most of the
+ * predictor's error and its error estimate saw a fraction of it; q drifted
+ * to 36 rtol of its range until an error-test failure forced a new
+ * Jacobian.  A step event at a drift of STIFFNESS_DRIFT lets the master
+ * restart with a fresh Jacobian (fmpy and fmusim do), so that one iteration
+ * leaves at most that fraction of the correction.  Only decaying modes
+ * count (J_ii < 0): an undamped or growing entry has no such iteration. */
+#define STIFFNESS_DRIFT 0.15
+static void stiffness_diagonal(Instance *c, double diagonal[MODEL_NSTATES])
+{
+    const EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    double J[MODEL_NSTATES][MODEL_NSTATES], Jin[MODEL_NSTATES][MODEL_NINPUTS];
+    model_rates_partials(&c->model, &p.tr, p.t, &p.ref, p.y, J, Jin);
+    for (int i = 0; i < MODEL_NSTATES; ++i) diagonal[i] = isfinite(J[i][i]) ? J[i][i] : 0.0;
+}
+
+static int stiffness_drifted(Instance *c)
+{
+    DynState *s = &c->s;
+    if (!c->model_valid || s->mode != MODE_CONTINUOUS) return 0;
+    if (!s->stiffness_ref_set) {
+        stiffness_diagonal(c, s->stiffness_ref);
+        s->stiffness_ref_set = 1;
+        return 0;
+    }
+    double now[MODEL_NSTATES];
+    stiffness_diagonal(c, now);
+    for (int i = 0; i < MODEL_NSTATES; ++i)
+        if (s->stiffness_ref[i] < 0.0 && fabs(now[i] / s->stiffness_ref[i] - 1.0) > STIFFNESS_DRIFT) return 1;
+    return 0;
+}
+
 InstStatus inst_enter_event_mode(Instance *c)
 {
     core_me_settle_inputs(c);
@@ -204,15 +248,18 @@ InstStatus inst_enter_event_mode(Instance *c)
     return INST_OK;
 }
 
-InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate, int *next_time_defined,
-                                double *next_time)
+InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_changed, int *terminate,
+                                int *next_time_defined, double *next_time)
 {
     *states_changed = 0;
+    *nominals_changed = 0;
     *terminate = 0;
     *next_time_defined = 0;
     *next_time = 0.0;
     if (core_ensure_model(c, "update of the discrete states") != INST_OK) return INST_ERROR;
     EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    double nominal_before[MODEL_NSTATES], nominal_after[MODEL_NSTATES];
+    model_nominals(&c->model, nominal_before);
     double *y = p.y;
     ModelReference ref = p.ref;
     /* the model's own event (the environment located an event indicator's
@@ -223,6 +270,12 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
      * nothing changed may loop for ever); after an input jump the values are
      * the same and masters restart at the event itself (fmpy does) */
     *states_changed = memcmp(y, c->s.y, sizeof p.y) != 0;
+    /* the nominals come from the parameters alone, so an event never moves
+     * them; compared all the same, so that the flag says what happened
+     * (FMI 2.0.4 3.2.2: a checker that copies nominals into its state vector
+     * on a true flag is misled by a false one) */
+    model_nominals(&c->model, nominal_after);
+    *nominals_changed = memcmp(nominal_before, nominal_after, sizeof nominal_before) != 0;
     c->s.input_jump = 0;
     memcpy(c->s.y, y, sizeof p.y);
     c->s.ref = ref;
@@ -233,6 +286,12 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *terminate
 
 InstStatus inst_enter_continuous(Instance *c)
 {
+    /* the environment's solver restarts here, with a new Jacobian */
+    c->s.stiffness_ref_set = 0;
+    if (c->model_valid) {
+        stiffness_diagonal(c, c->s.stiffness_ref);
+        c->s.stiffness_ref_set = 1;
+    }
     c->s.t_evaluated = -INFINITY;
     c->s.input_jump = 0;
     c->s.inputs_pending = 0;
@@ -244,12 +303,17 @@ InstStatus inst_enter_continuous(Instance *c)
 InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, int *terminate)
 {
     core_me_settle_inputs(c);
+    const int stiffness_event = !c->s.input_jump && stiffness_drifted(c);
+    if (stiffness_event)
+        LOG_EVENT(c, "t = %s s: a step event: the states' rates of decay moved by more than %g since the solver's "
+                     "last restart, more than one Newton iteration on its old Jacobian follows",
+                  TXT_NUM(c->s.time), STIFFNESS_DRIFT);
     /* the states are physical and need no event; an input jump after the
      * solver has evaluated past it does when it matters to the solver's error
      * control (core_me_settle_inputs, jump_needs_restart), as do the model's
      * own events, through its event indicators */
-    *enter_event_mode = c->s.input_jump;
-    if (*enter_event_mode)
+    *enter_event_mode = c->s.input_jump || stiffness_event;
+    if (c->s.input_jump)
         LOG_EVENT(c, "t = %s s: a step event: the inputs jumped after the solver had evaluated the model past "
                      "this instant, by more than its error control absorbs",
                   TXT_NUM(c->s.time));

@@ -373,12 +373,12 @@ FMI2_Export fmi2Status fmi2NewDiscreteStates(fmi2Component component, fmi2EventI
 {
     CHECK("fmi2NewDiscreteStates", A_NEW_DISCRETE);
     CHECK_ARRAY("fmi2NewDiscreteStates", info, 1);
-    int changed, terminate, next_defined;
+    int changed, nominals_changed, terminate, next_defined;
     double next;
-    const InstStatus s = inst_update_discrete(c, &changed, &terminate, &next_defined, &next);
+    const InstStatus s = inst_update_discrete(c, &changed, &nominals_changed, &terminate, &next_defined, &next);
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = terminate ? fmi2True : fmi2False;
-    info->nominalsOfContinuousStatesChanged = changed ? fmi2True : fmi2False;
+    info->nominalsOfContinuousStatesChanged = nominals_changed ? fmi2True : fmi2False;
     info->valuesOfContinuousStatesChanged = changed ? fmi2True : fmi2False;
     info->nextEventTimeDefined = next_defined ? fmi2True : fmi2False;
     info->nextEventTime = next;

@@ -553,12 +553,12 @@ FMI3_Export fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boole
                                                 fmi3Boolean *nextEventTimeDefined, fmi3Float64 *nextEventTime)
 {
     CHECK("fmi3UpdateDiscreteStates", A_UPDATE_DISCRETE);
-    int changed, terminate, next_defined;
+    int changed, nominals_changed, terminate, next_defined;
     double next;
-    const InstStatus s = inst_update_discrete(c, &changed, &terminate, &next_defined, &next);
+    const InstStatus s = inst_update_discrete(c, &changed, &nominals_changed, &terminate, &next_defined, &next);
     if (discreteStatesNeedUpdate) *discreteStatesNeedUpdate = false;
     if (terminateSimulation) *terminateSimulation = terminate != 0;
-    if (nominalsOfContinuousStatesChanged) *nominalsOfContinuousStatesChanged = changed != 0;
+    if (nominalsOfContinuousStatesChanged) *nominalsOfContinuousStatesChanged = nominals_changed != 0;
     if (valuesOfContinuousStatesChanged) *valuesOfContinuousStatesChanged = changed != 0;
     if (nextEventTimeDefined) *nextEventTimeDefined = next_defined != 0;
     if (nextEventTime) *nextEventTime = next;

@@ -192,6 +192,12 @@ def test_quiet_unless_asked(interface):
     for on in (False, True):
         d = Driver(FMU, interface, logging_on=on)
         try:
+            if on and not d.me:
+                # Co-Simulation's routine restarts (one per step whose inputs
+                # jump) have their own category, off unless it is named
+                cats = (ctypes.c_char_p * 1)(b"logSolverRestarts")
+                assert d.call("fmi2SetDebugLogging", (ctypes.c_bool if d.v3 else ctypes.c_int)(1),
+                              ctypes.c_size_t(1), cats) == OK
             assert d.init(inputs={"x": 0.025}) == OK
             t = 0.0
             for k in range(4):
