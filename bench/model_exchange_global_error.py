@@ -1,0 +1,53 @@
+"""Model Exchange's and Co-Simulation's global error per unit of tolerance,
+side by side, over whole runs at 1 ms in stock fmpy, against Co-Simulation
+at rtol 1e-11: every case of tests/python/test_model_exchange_global_error.py
+at rtol 1e-4 to 1e-10, sampled tables (or with repeated-time rows: `rows`).
+
+    .venv/bin/python bench/model_exchange_global_error.py [FMU] [rows]
+
+Prints, per case and rtol, error / (range x max(rtol, 1e-8)) of each output
+for CS / ME (the issue's bar is 10) and the number of ME events.  About
+three minutes on this machine.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+from fmpy import simulate_fmu
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from test_model_exchange_global_error import ALL, RTOLS  # noqa: E402
+from test_model_exchange_in_fmpy import last_per_time, step_events, table  # noqa: E402
+
+OUTPUTS = ("q", "F_f", "F_ve", "E_B", "E_RE", "E_RL", "W_em")
+
+
+def main() -> None:
+    fmu = sys.argv[1] if len(sys.argv) > 1 and sys.argv[1] != "rows" else str(
+        Path(__file__).resolve().parents[1] / "build" / "ConstantForceDEA.fmu")
+    rows = "rows" in sys.argv[1:]
+    for case, make in ALL.items():
+        motion, volts, params = make()
+        end = max(motion.end_time, max(volts.breakpoints(), default=0.0))
+        kw = dict(start_time=0.0, stop_time=end, output_interval=1e-3, input=table(motion, volts, 0.0, end, rows),
+                  start_values=params, logger=lambda *a: None, output=list(OUTPUTS))
+        ref = simulate_fmu(fmu, fmi_type="CoSimulation", relative_tolerance=1e-11, **kw)
+        for rtol in RTOLS:
+            cs = simulate_fmu(fmu, fmi_type="CoSimulation", relative_tolerance=rtol, **kw)
+            raw = simulate_fmu(fmu, fmi_type="ModelExchange", relative_tolerance=rtol, **kw)
+            me = last_per_time(raw)
+            unit = max(rtol, 1e-8)
+            cells = []
+            for y in OUTPUTS:
+                span = max(float(np.ptp(ref[y])), 1e-300)
+                e_cs = float(np.max(np.abs(cs[y] - ref[y]))) / span / unit
+                e_me = float(np.max(np.abs(me[y] - ref[y]))) / span / unit
+                cells.append(f"{y} {e_cs:.2g}/{e_me:.2g}")
+            print(f"{case:22s} rtol {rtol:<6g} CS/ME: " + ", ".join(cells) + f"; ME events {step_events(raw)}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
