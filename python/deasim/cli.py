@@ -324,6 +324,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="deasim", description="Constant-force DEA simulations through the ConstantForceDEA FMU")
+    from deasim import __version__
+
+    p.add_argument("--version", action="version", version=f"deasim {__version__}")
     p.add_argument("--fmu", help="path of a ConstantForceDEA FMU (default: $DEASIM_FMU, else the one the package carries)")
     p.add_argument("--load-fmu", help="path of a ConstantForceDEA_Load FMU for the load scenarios "
                    "(default: $DEASIM_LOAD_FMU, else the packaged one)")
