@@ -15,11 +15,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import numpy as np
 from fmpy import simulate_fmu
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
-from test_model_exchange_global_error import ALL, RTOLS  # noqa: E402
+from test_model_exchange_global_error import ALL, RTOLS, errors_of_range  # noqa: E402
 from test_model_exchange_in_fmpy import last_per_time, step_events, table  # noqa: E402
 
 OUTPUTS = ("q", "F_f", "F_ve", "E_B", "E_RE", "E_RL", "W_em")
@@ -40,12 +39,8 @@ def main() -> None:
             raw = simulate_fmu(fmu, fmi_type="ModelExchange", relative_tolerance=rtol, **kw)
             me = last_per_time(raw)
             unit = max(rtol, 1e-8)
-            cells = []
-            for y in OUTPUTS:
-                span = max(float(np.ptp(ref[y])), 1e-300)
-                e_cs = float(np.max(np.abs(cs[y] - ref[y]))) / span / unit
-                e_me = float(np.max(np.abs(me[y] - ref[y]))) / span / unit
-                cells.append(f"{y} {e_cs:.2g}/{e_me:.2g}")
+            e_cs, e_me = errors_of_range(ref, cs, OUTPUTS), errors_of_range(ref, me, OUTPUTS)
+            cells = [f"{y} {e_cs[y] / unit:.2g}/{e_me[y] / unit:.2g}" for y in OUTPUTS]
             print(f"{case:22s} rtol {rtol:<6g} CS/ME: " + ", ".join(cells) + f"; ME events {step_events(raw)}", flush=True)
 
 

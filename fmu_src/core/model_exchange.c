@@ -222,13 +222,21 @@ static void stiffness_diagonal(Instance *c, double diagonal[MODEL_NSTATES])
     for (int i = 0; i < MODEL_NSTATES; ++i) diagonal[i] = isfinite(J[i][i]) ? J[i][i] : 0.0;
 }
 
+/* The reference the drift is judged against: taken where the master
+ * restarts (Continuous-Time Mode entered), or at the first completed step
+ * after it if the model was not built then. */
+static void take_stiffness_reference(Instance *c)
+{
+    stiffness_diagonal(c, c->s.stiffness_ref);
+    c->s.stiffness_ref_set = 1;
+}
+
 static int stiffness_drifted(Instance *c)
 {
     DynState *s = &c->s;
     if (!c->model_valid || s->mode != MODE_CONTINUOUS) return 0;
     if (!s->stiffness_ref_set) {
-        stiffness_diagonal(c, s->stiffness_ref);
-        s->stiffness_ref_set = 1;
+        take_stiffness_reference(c);
         return 0;
     }
     double now[MODEL_NSTATES];
@@ -258,8 +266,6 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
     *next_time = 0.0;
     if (core_ensure_model(c, "update of the discrete states") != INST_OK) return INST_ERROR;
     EvalPoint p = core_evaluation_point(&c->model, &c->s);
-    double nominal_before[MODEL_NSTATES], nominal_after[MODEL_NSTATES];
-    model_nominals(&c->model, nominal_before);
     double *y = p.y;
     ModelReference ref = p.ref;
     /* the model's own event (the environment located an event indicator's
@@ -270,12 +276,11 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
      * nothing changed may loop for ever); after an input jump the values are
      * the same and masters restart at the event itself (fmpy does) */
     *states_changed = memcmp(y, c->s.y, sizeof p.y) != 0;
-    /* the nominals come from the parameters alone, so an event never moves
-     * them; compared all the same, so that the flag says what happened
-     * (FMI 2.0.4 3.2.2: a checker that copies nominals into its state vector
-     * on a true flag is misled by a false one) */
-    model_nominals(&c->model, nominal_after);
-    *nominals_changed = memcmp(nominal_before, nominal_after, sizeof nominal_before) != 0;
+    /* the nominals come from the parameters alone (model_nominals), which
+     * are fixed after initialisation, so no event moves them (FMI 2.0.4
+     * 3.2.2: a checker that copies nominals into its state vector on a true
+     * flag is misled by one that is not so) */
+    *nominals_changed = 0;
     c->s.input_jump = 0;
     memcpy(c->s.y, y, sizeof p.y);
     c->s.ref = ref;
@@ -288,10 +293,7 @@ InstStatus inst_enter_continuous(Instance *c)
 {
     /* the environment's solver restarts here, with a new Jacobian */
     c->s.stiffness_ref_set = 0;
-    if (c->model_valid) {
-        stiffness_diagonal(c, c->s.stiffness_ref);
-        c->s.stiffness_ref_set = 1;
-    }
+    if (c->model_valid) take_stiffness_reference(c);
     c->s.t_evaluated = -INFINITY;
     c->s.input_jump = 0;
     c->s.inputs_pending = 0;

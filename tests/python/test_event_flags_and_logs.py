@@ -32,11 +32,9 @@ from fmpy import extract, instantiate_fmu, read_model_description, simulate_fmu
 
 from deasim.experiments.scenarios import work_cycle_profiles
 from deasim.runtime.profiles import VoltageProfile
+from deasim.runtime.resources import SPRING_MODEL, fmu_path as packaged_fmu
 from fmi_driver import OK, Driver, fmu_for
 from test_model_exchange_in_fmpy import table
-
-SPRING = "LoadSpringDamper"
-
 
 def observed_event_loop(path: Path, fmi3: bool, **kw: Any) -> tuple[list[dict[str, Any]], np.ndarray]:
     """simulate_fmu's Model Exchange on an instance whose event update is
@@ -146,10 +144,6 @@ def test_a_step_event_exactly_when_the_charge_rate_of_decay_moved_by_15_percent(
 # -- no log noise ---------------------------------------------------------------------------------------
 
 
-def spring_damper_fmu(fmu_path: Path) -> Path:
-    return fmu_path.with_name(f"{SPRING}.fmu")
-
-
 def normalised(message: str) -> str:
     """A message with its numbers taken out: the same message at another time."""
     return re.sub(r"[-+]?\d[\d.eE+-]*", "#", message)
@@ -161,7 +155,7 @@ def test_co_simulation_with_logging_on_repeats_no_message_at_every_step(fmu_path
     loggingOn (fmpy's debug_logging): no message more than 10 times."""
     messages: list[str] = []
     if model == "spring-damper":
-        path, T = spring_damper_fmu(fmu_path), 30.0
+        path, T = packaged_fmu(model=SPRING_MODEL), 30.0
         ts = np.round(np.arange(0.0, T + 5e-3, 1e-2), 9)
         tab = np.array([(t, 0.02 + 0.005 * np.sin(t), 0.005 * np.cos(t)) for t in ts],
                        dtype=[("time", float), ("x", float), ("v", float)])
@@ -176,8 +170,8 @@ def test_co_simulation_with_logging_on_repeats_no_message_at_every_step(fmu_path
     print(f"{model}: {len(messages)} messages in 3,000 steps with loggingOn; most repeated: {counts.most_common(2)}")
 
 
-def test_solver_restarts_are_logged_when_their_category_is_named(fmu_path):
-    drv = Driver(spring_damper_fmu(fmu_path), "fmi2-cs", logging_on=False)
+def test_solver_restarts_are_logged_when_their_category_is_named():
+    drv = Driver(packaged_fmu(model=SPRING_MODEL), "fmi2-cs", logging_on=False)
     try:
         cats = (ctypes.c_char_p * 1)(b"logSolverRestarts")
         assert drv.call("fmi2SetDebugLogging", ctypes.c_int(1), ctypes.c_size_t(1), cats) == OK

@@ -51,6 +51,11 @@ def steady_ramp(speed_mm_s: float, duration: float) -> tuple[MotionProfile, Volt
     return motion, VoltageProfile(4000.0), {"frame.enabled": False}
 
 
+def errors_of_range(ref: np.ndarray, res: np.ndarray, names: tuple[str, ...]) -> dict[str, float]:
+    """Each output's largest difference from the reference, of the reference's range."""
+    return {y: float(np.max(np.abs(res[y] - ref[y]))) / max(float(np.ptp(ref[y])), 1e-300) for y in names}
+
+
 ALL = dict(CASES)
 for _speed, _duration in ((0.1, 60.0), (1.0, 30.0), (5.0, 8.0), (20.0, 8.0)):
     ALL[f"steady-{_speed:g}mm/s-{_duration:g}s"] = (lambda s=_speed, d=_duration: steady_ramp(s, d))
@@ -80,13 +85,10 @@ def test_model_exchange_within_10_rtol_of_a_tight_run_over_whole_runs(fmu_path, 
         me = last_per_time(raw)
         assert me["time"][-1] == pytest.approx(end) and np.allclose(me["time"], ref["time"], rtol=0, atol=1e-9)
         bar = max(10 * rtol, 1e-7)
-        per_tol = {}
-        for y in HELD + REPORTED:
-            span = max(float(np.ptp(ref[y])), 1e-300)
-            err = float(np.max(np.abs(me[y] - ref[y]))) / span
-            per_tol[y] = err / max(rtol, 1e-8)
-            if y in HELD and not err <= bar:
-                failures.append(f"rtol {rtol:g}: {y} {err:.3g} of its range, allowed {bar:.3g}")
+        errors = errors_of_range(ref, me, HELD + REPORTED)
+        per_tol = {y: err / max(rtol, 1e-8) for y, err in errors.items()}
+        failures += [f"rtol {rtol:g}: {y} {errors[y]:.3g} of its range, allowed {bar:.3g}"
+                     for y in HELD if not errors[y] <= bar]
         lines.append(f"  rtol {rtol:g}: error / (range x max(rtol, 1e-8)) "
                      + ", ".join(f"{y} {v:.2g}" for y, v in per_tol.items()) + f"; {step_events(raw)} events")
     print(f"{case}, stock fmpy Model Exchange against CS at 1e-11, whole run of {end:g} s at 1 ms:\n" + "\n".join(lines))
