@@ -84,13 +84,25 @@ set(DEA_EXTRA_BINARIES "" CACHE STRING "Cross-built binaries to pack: DIR;PLATFO
 # functions over plain structs, shared by every FMU.
 add_library(dea_physics STATIC
   fmu_src/physics/film_electrical.c fmu_src/physics/film_qlv.c fmu_src/physics/frame.c
-  fmu_src/physics/dea_model.c fmu_src/physics/load_model.c fmu_src/common/text.c)
+  fmu_src/physics/dea_model.c fmu_src/physics/load_model.c fmu_src/physics/film_specimen.c fmu_src/common/text.c)
 target_include_directories(dea_physics PUBLIC fmu_src/physics fmu_src/common)
 target_link_libraries(dea_physics PUBLIC m)
 
 add_library(dea_solver STATIC fmu_src/solver/cvode_driver.c)
 target_include_directories(dea_solver PUBLIC fmu_src/solver PRIVATE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(dea_solver PUBLIC dea_physics ${SUNDIALS_STATIC} m)
+
+# The film's physics as a shared library for the Python harness (libdeafilm,
+# shipped in the wheel): the specimen of a lab test and the elastic law,
+# from the same sources as the FMUs.
+add_library(deafilm SHARED fmu_src/library/deafilm.c)
+target_include_directories(deafilm PUBLIC fmu_src/library)
+target_link_libraries(deafilm PRIVATE dea_physics)
+set_target_properties(deafilm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(NOT WIN32)
+  target_link_options(deafilm PRIVATE -Wl,--no-undefined)
+endif()
 
 # What every binding sees: its table's machinery (range checks) and the model API.
 add_library(dea_bindings STATIC fmu_src/bindings/var_table.c)

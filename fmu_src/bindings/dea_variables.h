@@ -45,6 +45,8 @@
     X(222, "ogden.alpha1", REAL, PARAMETER, FIXED, EXACT, MODEL, F(ogden.alpha1), "1", 1.7, RANGE_ANY, DEP_NONE, 0, "Ogden exponent alpha_1 (eq. 13)") \
     X(223, "ogden.mu2", REAL, PARAMETER, FIXED, EXACT, MODEL, F(ogden.mu2), "Pa", 2.903, RANGE_ANY, DEP_NONE, 0, "Ogden modulus mu_2 (eq. 13)") \
     X(224, "ogden.alpha2", REAL, PARAMETER, FIXED, EXACT, MODEL, F(ogden.alpha2), "1", 6.07, RANGE_ANY, DEP_NONE, 0, "Ogden exponent alpha_2 (eq. 13)") \
+    X(225, "ogden.mu3", REAL, PARAMETER, FIXED, EXACT, MODEL, F(ogden.mu3), "Pa", 0.0, RANGE_ANY, DEP_NONE, 0, "Ogden modulus mu_3 of an optional third term (eq. 13); 0: the seed's two terms, at no cost") \
+    X(226, "ogden.alpha3", REAL, PARAMETER, FIXED, EXACT, MODEL, F(ogden.alpha3), "1", 2.0, RANGE_ANY, DEP_NONE, 0, "Ogden exponent alpha_3 of the optional third term (eq. 13)") \
     X(231, "prony.c1", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.c1), "1", 0.468, RANGE_FRACTION, DEP_NONE, 0, "Prony coefficient c_1 (eq. 14)") \
     X(232, "prony.nu1", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.nu1), "1/s", 2.08, RANGE_POSITIVE, DEP_NONE, 0, "Prony rate nu_1 (eq. 14)") \
     X(233, "prony.c2", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.c2), "1", 0.102, RANGE_FRACTION, DEP_NONE, 0, "Prony coefficient c_2 (eq. 14)") \

@@ -46,21 +46,24 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         return -1;
     }
     /* eq. (13) is a stable (increasing) elastic response when every term is */
-    const double ma1 = p->ogden.mu1 * p->ogden.alpha1, ma2 = p->ogden.mu2 * p->ogden.alpha2;
-    if (ma1 < 0.0 || ma2 < 0.0 || !(ma1 + ma2 > 0.0)) {
+    const double ma1 = p->ogden.mu1 * p->ogden.alpha1, ma2 = p->ogden.mu2 * p->ogden.alpha2,
+                 ma3 = p->ogden.mu3 * p->ogden.alpha3;
+    if (ma1 < 0.0 || ma2 < 0.0 || ma3 < 0.0 || !(ma1 + ma2 + ma3 > 0.0)) {
         snprintf(msg, msg_len,
-                 "ogden.mu1 * ogden.alpha1 = %s and ogden.mu2 * ogden.alpha2 = %s are out of "
-                 "range: each must be >= 0 and their sum > 0 for a stable elastic response (eq. 13)",
-                 TXT_NUM(ma1), TXT_NUM(ma2));
+                 "ogden.mu1 * ogden.alpha1 = %s, ogden.mu2 * ogden.alpha2 = %s and ogden.mu3 * ogden.alpha3 = %s "
+                 "are out of range: each must be >= 0 and their sum > 0 for a stable elastic response (eq. 13)",
+                 TXT_NUM(ma1), TXT_NUM(ma2), TXT_NUM(ma3));
         return -1;
     }
 
     m->geom = (FilmGeometry){p->film.x_ref, p->film.y_ref, p->film.z_ref, p->film.lambda_p,
                              VACUUM_PERMITTIVITY * p->film.eps_r};
     m->circ = (FilmCircuit){p->elec.R_E, p->elec.R_L};
-    m->ogden = (OgdenParams){{p->ogden.mu1, p->ogden.mu2}, {p->ogden.alpha1, p->ogden.alpha2}};
+    /* the third Ogden term costs nothing unless it is given (mu3 != 0) */
+    m->ogden = (OgdenParams){p->ogden.mu3 != 0.0 ? 3 : 2, {p->ogden.mu1, p->ogden.mu2, p->ogden.mu3},
+                             {p->ogden.alpha1, p->ogden.alpha2, p->ogden.alpha3}};
     m->ogden_film = ogden_prestretch(&m->ogden, p->film.lambda_p);
-    m->prony = (PronyParams){{p->prony.c1, p->prony.c2}, {p->prony.nu1, p->prony.nu2}};
+    m->prony = (PronyParams){DEA_PRONY_TERMS, {p->prony.c1, p->prony.c2}, {p->prony.nu1, p->prony.nu2}};
     m->frame = (FrameParams){p->frame.r_c, p->frame.r_r, p->frame.r_s0,
                              {p->frame.K1, p->frame.K2, p->frame.K3}};
     m->frame_enabled = p->frame.enabled != 0;
@@ -127,14 +130,14 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
 }
 
 /* What bounds the film's finite range at one end. */
-enum { BY_STRETCH, BY_OGDEN_POWER, BY_OGDEN_COMPRESSION = BY_OGDEN_POWER + OGDEN_TERMS,
-       BY_THICKNESS = BY_OGDEN_COMPRESSION + OGDEN_TERMS, BY_CAPACITANCE, BY_NOTHING };
+enum { BY_STRETCH, BY_OGDEN_POWER, BY_OGDEN_COMPRESSION = BY_OGDEN_POWER + OGDEN_MAX_TERMS,
+       BY_THICKNESS = BY_OGDEN_COMPRESSION + OGDEN_MAX_TERMS, BY_CAPACITANCE, BY_NOTHING };
 
 static const char *film_bound_name(int by, char *buf, size_t n)
 {
-    if (by >= BY_OGDEN_POWER && by < BY_OGDEN_POWER + OGDEN_TERMS)
+    if (by >= BY_OGDEN_POWER && by < BY_OGDEN_POWER + OGDEN_MAX_TERMS)
         snprintf(buf, n, "ogden.mu%d lambda^ogden.alpha%d of eq. 13", by - BY_OGDEN_POWER + 1, by - BY_OGDEN_POWER + 1);
-    else if (by >= BY_OGDEN_COMPRESSION && by < BY_OGDEN_COMPRESSION + OGDEN_TERMS)
+    else if (by >= BY_OGDEN_COMPRESSION && by < BY_OGDEN_COMPRESSION + OGDEN_MAX_TERMS)
         snprintf(buf, n, "ogden.mu%d (lambda lambda_p)^-ogden.alpha%d of eq. 13", by - BY_OGDEN_COMPRESSION + 1,
                  by - BY_OGDEN_COMPRESSION + 1);
     else if (by == BY_THICKNESS) snprintf(buf, n, "the thickness z of eq. 1");
@@ -159,7 +162,7 @@ static void film_range_by(const DeaModel *m, double *x_min, double *x_max, int *
     const double ln_lp = log(m->geom.lambda_p);
     double lo = -ln_limit, hi = ln_limit; /* ln lambda: the stretch itself */
     *min_by = *max_by = BY_STRETCH;
-    for (int k = 0; k < OGDEN_TERMS; ++k) {
+    for (int k = 0; k < m->ogden.n; ++k) {
         const double mu = m->ogden.mu[k], a = m->ogden.alpha[k];
         if (mu == 0.0 || a == 0.0) continue;
         /* |mu| lambda^|a| <= limit for the growing power of eq. (13) */
@@ -202,9 +205,9 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
     const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
     const double ln_lp = log(m->geom.lambda_p);
     const double la = log(x_lo / m->geom.x_ref), lb = log(x_hi / m->geom.x_ref);
-    static const char *const MU[OGDEN_TERMS] = {"ogden.mu1", "ogden.mu2"};
-    static const char *const ALPHA[OGDEN_TERMS] = {"ogden.alpha1", "ogden.alpha2"};
-    for (int k = 0; k < OGDEN_TERMS; ++k) {
+    static const char *const MU[OGDEN_MAX_TERMS] = {"ogden.mu1", "ogden.mu2", "ogden.mu3"};
+    static const char *const ALPHA[OGDEN_MAX_TERMS] = {"ogden.alpha1", "ogden.alpha2", "ogden.alpha3"};
+    for (int k = 0; k < m->ogden.n; ++k) {
         const double mu = m->ogden.mu[k], a = m->ogden.alpha[k];
         if (mu == 0.0 || a == 0.0) continue;
         const double room = ln_limit - log(fabs(mu));
@@ -425,7 +428,7 @@ void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double
     o->P_B = V_B * o->i_B;
     o->W_es = film_electrostatic_energy(o->C_DE, o->q);
 
-    o->sigma_ve = qlv_stress(elastic_stress(m, x), &y[ST_H1]);
+    o->sigma_ve = qlv_stress(&m->prony, elastic_stress(m, x), &y[ST_H1]);
     o->F_ve = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, o->sigma_ve);
     o->F_em = film_maxwell_force(&m->geom, o->q, x);
     o->F_f = o->F_ve + o->F_em;
@@ -462,8 +465,7 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
     scale[ST_U] = C * V * fmin(1.0, tau_rc / 100.0); /* large deficits: rtol covers them */
     /* history stresses: the elastic stress at the current stretch, or the
      * moduli, whichever is larger, so that kPa and MPa films are alike */
-    const double s = fmax(fabs(elastic_stress(m, in->x)),
-                          1e-3 * (fabs(m->ogden.mu[0]) + fabs(m->ogden.mu[1])));
+    const double s = fmax(fabs(elastic_stress(m, in->x)), 1e-3 * ogden_modulus_scale(&m->ogden));
     scale[ST_H1] = fmax(s, fabs(y[ST_H1]));
     scale[ST_H2] = fmax(s, fabs(y[ST_H2]));
     /* energies: the electrostatic energy scale C V^2 */
@@ -475,7 +477,7 @@ void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
     const FilmGeometry *g = &m->geom;
     const double E = m->E_breakdown;
     nominal[ST_U] = g->eps * E * g->x_ref * g->lambda_p * g->y_ref;
-    nominal[ST_H1] = nominal[ST_H2] = fabs(m->ogden.mu[0]) + fabs(m->ogden.mu[1]);
+    nominal[ST_H1] = nominal[ST_H2] = ogden_modulus_scale(&m->ogden);
     const double energy = 0.5 * g->eps * E * E * g->x_ref * g->y_ref * g->z_ref;
     for (int i = ST_EB; i <= ST_WEM; ++i) nominal[i] = energy;
     /* a nominal must be > 0 and finite (FMI 2.0.4, 3.2.2): the magnitude
@@ -562,7 +564,7 @@ void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA
     /* dh_i/dt = -nu_i (c_i sigma_e(x) + h_i) (eqs. 21-22) */
     const double lambda = film_stretch(&m->geom, p->x);
     const double dse_dx = ogden_stiffness_at(&m->ogden_film, lambda) / m->geom.x_ref;
-    for (int b = 0; b < PRONY_TERMS; ++b) {
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b) {
         J[ST_H1 + b][ST_H1 + b] = -m->prony.nu[b];
         Jin[ST_H1 + b][IN_X] = -m->prony.nu[b] * m->prony.c[b] * dse_dx;
     }
@@ -607,12 +609,12 @@ void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[D
     dx->F_em = e.dF_dx, du->F_em = e.dF_du;
     /* the film, eq. (23): F_ve = z'y'/lambda (sigma_e + h1 + h2) */
     const double lambda = film_stretch(&m->geom, p->x);
-    const double sigma = qlv_stress(elastic_stress(m, p->x), &y[ST_H1]);
+    const double sigma = qlv_stress(&m->prony, elastic_stress(m, p->x), &y[ST_H1]);
     const double area = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, 1.0);
     const double K_e = ogden_stiffness_at(&m->ogden_film, lambda);
     dx->sigma_ve = K_e / m->geom.x_ref;
     dx->F_ve = area * (K_e - sigma / lambda) / m->geom.x_ref;
-    for (int b = 0; b < PRONY_TERMS; ++b) {
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b) {
         d->by_state[ST_H1 + b].sigma_ve = 1.0;
         d->by_state[ST_H1 + b].F_ve = area;
         d->by_state[ST_H1 + b].F_f = area;

@@ -29,7 +29,7 @@ typedef struct {
         double R_E, R_L;
     } elec;
     struct {
-        double mu1, alpha1, mu2, alpha2;
+        double mu1, alpha1, mu2, alpha2, mu3, alpha3; /* mu3 = 0: the seed's two terms */
     } ogden;
     struct {
         double c1, nu1, c2, nu2;
@@ -66,6 +66,8 @@ enum {
 /* The first DEA_NODE states are CVODE's; the energy integrals after them are
  * quadratures (their rates do not feed back) integrated by the driver. */
 #define DEA_NODE 3
+/* The Prony branches the actuator carries as states (ST_H1, ST_H2). */
+#define DEA_PRONY_TERMS 2
 #define DEA_NQUAD (DEA_NSTATES - DEA_NODE)
 
 /* The coefficients of the voltage limit (dea_voltage_limit), from the

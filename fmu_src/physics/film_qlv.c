@@ -3,13 +3,18 @@
 #include <float.h>
 #include <math.h>
 
+double deformation_thinning(Deformation mode)
+{
+    return mode == DEFORMATION_UNIAXIAL ? 0.5 : mode == DEFORMATION_EQUIBIAXIAL ? 2.0 : 1.0;
+}
+
 double ogden_stress(const OgdenParams *p, double lambda, double lambda_p)
 {
     /* lambda^a and (lambda lambda_p)^-a through one logarithm each: the RHS
      * evaluates this at every solver iteration */
     const double ln_l = log(lambda), ln_llp = ln_l + log(lambda_p);
     double s = 0.0;
-    for (int k = 0; k < OGDEN_TERMS; ++k) {
+    for (int k = 0; k < p->n; ++k) {
         const double a = p->alpha[k];
         s += p->mu[k] * (exp(a * ln_l) - exp(-a * ln_llp));
     }
@@ -19,83 +24,172 @@ double ogden_stress(const OgdenParams *p, double lambda, double lambda_p)
 double ogden_stiffness(const OgdenParams *p, double lambda, double lambda_p)
 {
     double k_e = 0.0;
-    for (int k = 0; k < OGDEN_TERMS; ++k) {
+    for (int k = 0; k < p->n; ++k) {
         const double a = p->alpha[k];
         k_e += p->mu[k] * a * (pow(lambda, a - 1.0) + pow(lambda_p, -a) * pow(lambda, -a - 1.0));
     }
     return k_e;
 }
 
+double ogden_stress_in(const OgdenParams *p, Deformation mode, double lambda, double lambda_p)
+{
+    if (mode == DEFORMATION_PURE_SHEAR) return ogden_stress(p, lambda, lambda_p);
+    /* lambda_3 = lambda^-b: sum mu (lambda^a - lambda^(-b a)) */
+    const double b = deformation_thinning(mode), ln_l = log(lambda);
+    double s = 0.0;
+    for (int k = 0; k < p->n; ++k) {
+        const double a = p->alpha[k];
+        s += p->mu[k] * (exp(a * ln_l) - exp(-a * b * ln_l));
+    }
+    return s;
+}
+
+double ogden_stiffness_in(const OgdenParams *p, Deformation mode, double lambda, double lambda_p)
+{
+    if (mode == DEFORMATION_PURE_SHEAR) return ogden_stiffness(p, lambda, lambda_p);
+    const double b = deformation_thinning(mode), ln_l = log(lambda);
+    double k_e = 0.0;
+    for (int k = 0; k < p->n; ++k) {
+        const double a = p->alpha[k];
+        k_e += p->mu[k] * a * (exp(a * ln_l) + b * exp(-a * b * ln_l));
+    }
+    return k_e / lambda;
+}
+
+OgdenPrestretched ogden_in(const OgdenParams *p, Deformation mode, double lambda_p)
+{
+    if (mode != DEFORMATION_PURE_SHEAR) lambda_p = 1.0; /* no width prestretch off pure shear */
+    OgdenPrestretched o = {*p, mode, lambda_p, {0.0}};
+    for (int k = 0; k < p->n; ++k) o.compression[k] = pow(lambda_p, -p->alpha[k]);
+    return o;
+}
+
 OgdenPrestretched ogden_prestretch(const OgdenParams *p, double lambda_p)
 {
-    OgdenPrestretched o = {*p, lambda_p, {0.0}};
-    for (int k = 0; k < OGDEN_TERMS; ++k) o.compression[k] = pow(lambda_p, -p->alpha[k]);
-    return o;
+    return ogden_in(p, DEFORMATION_PURE_SHEAR, lambda_p);
 }
 
 /* lambda^alpha_k, and whether its reciprocal is representable: then
  * (lambda lambda_p)^-alpha_k = lambda_p^-alpha_k / lambda^alpha_k, one
  * exponential for both powers of the term. */
-static int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_TERMS])
+static int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
 {
     int ok = 1;
-    for (int k = 0; k < OGDEN_TERMS; ++k) {
+    for (int k = 0; k < o->law.n; ++k) {
         power[k] = exp(o->law.alpha[k] * ln_l);
         ok &= power[k] >= DBL_MIN && power[k] <= DBL_MAX && o->compression[k] <= DBL_MAX;
     }
     return ok;
 }
 
+/* lambda_3^alpha_k from lambda^alpha_k: lambda_p^-a / lambda^a in pure
+ * shear, lambda^-a/2 uniaxial, lambda^-2a equibiaxial (the square within
+ * range: power in [2^-511, 2^511]). */
+static int ogden_thickness_powers(const OgdenPrestretched *o, const double power[OGDEN_MAX_TERMS],
+                                  double thick[OGDEN_MAX_TERMS])
+{
+    int ok = 1;
+    for (int k = 0; k < o->law.n; ++k) {
+        switch (o->mode) {
+        case DEFORMATION_UNIAXIAL: thick[k] = 1.0 / sqrt(power[k]); break;
+        case DEFORMATION_EQUIBIAXIAL:
+            ok &= power[k] >= 0x1p-511 && power[k] <= 0x1p511;
+            thick[k] = 1.0 / (power[k] * power[k]);
+            break;
+        default: thick[k] = o->compression[k] / power[k]; break;
+        }
+    }
+    return ok;
+}
+
 double ogden_stress_at(const OgdenPrestretched *o, double lambda)
 {
-    double power[OGDEN_TERMS];
-    if (!ogden_powers(o, log(lambda), power)) return ogden_stress(&o->law, lambda, o->lambda_p);
+    if (o->mode == DEFORMATION_PURE_SHEAR) { /* the actuator's film: its arithmetic kept as it was */
+        double power[OGDEN_MAX_TERMS];
+        if (!ogden_powers(o, log(lambda), power)) return ogden_stress(&o->law, lambda, o->lambda_p);
+        double s = 0.0;
+        for (int k = 0; k < o->law.n; ++k) s += o->law.mu[k] * (power[k] - o->compression[k] / power[k]);
+        return s;
+    }
+    double power[OGDEN_MAX_TERMS] = {0.0}, thick[OGDEN_MAX_TERMS];
+    if (!ogden_powers(o, log(lambda), power) || !ogden_thickness_powers(o, power, thick))
+        return ogden_stress_in(&o->law, o->mode, lambda, o->lambda_p);
     double s = 0.0;
-    for (int k = 0; k < OGDEN_TERMS; ++k) s += o->law.mu[k] * (power[k] - o->compression[k] / power[k]);
+    for (int k = 0; k < o->law.n; ++k) s += o->law.mu[k] * (power[k] - thick[k]);
     return s;
 }
 
 double ogden_stiffness_at(const OgdenPrestretched *o, double lambda)
 {
-    double power[OGDEN_TERMS];
-    if (!ogden_powers(o, log(lambda), power)) return ogden_stiffness(&o->law, lambda, o->lambda_p);
-    /* d/dlambda [lambda^a - lambda_p^-a lambda^-a] = a (lambda^a + lambda_p^-a lambda^-a) / lambda */
+    if (o->mode == DEFORMATION_PURE_SHEAR) { /* the actuator's film: its arithmetic kept as it was */
+        double power[OGDEN_MAX_TERMS];
+        if (!ogden_powers(o, log(lambda), power)) return ogden_stiffness(&o->law, lambda, o->lambda_p);
+        /* d/dlambda [lambda^a - lambda_p^-a lambda^-a] = a (lambda^a + lambda_p^-a lambda^-a) / lambda */
+        double k_e = 0.0;
+        for (int k = 0; k < o->law.n; ++k)
+            k_e += o->law.mu[k] * o->law.alpha[k] * (power[k] + o->compression[k] / power[k]);
+        return k_e / lambda;
+    }
+    double power[OGDEN_MAX_TERMS] = {0.0}, thick[OGDEN_MAX_TERMS];
+    if (!ogden_powers(o, log(lambda), power) || !ogden_thickness_powers(o, power, thick))
+        return ogden_stiffness_in(&o->law, o->mode, lambda, o->lambda_p);
+    /* d/dlambda [lambda^a - lambda^(-b a)] = a (lambda^a + b lambda^(-b a)) / lambda */
+    const double b = deformation_thinning(o->mode);
     double k_e = 0.0;
-    for (int k = 0; k < OGDEN_TERMS; ++k)
-        k_e += o->law.mu[k] * o->law.alpha[k] * (power[k] + o->compression[k] / power[k]);
+    for (int k = 0; k < o->law.n; ++k) k_e += o->law.mu[k] * o->law.alpha[k] * (power[k] + b * thick[k]);
     return k_e / lambda;
+}
+
+double ogden_modulus_scale(const OgdenParams *p)
+{
+    double s = 0.0;
+    for (int k = 0; k < p->n; ++k) s += fabs(p->mu[k]);
+    return s;
 }
 
 double prony_c0(const PronyParams *p)
 {
     double c0 = 1.0;
-    for (int i = 0; i < PRONY_TERMS; ++i) c0 -= p->c[i];
+    for (int i = 0; i < p->n; ++i) c0 -= p->c[i];
     return c0;
 }
 
 double prony_relaxation(const PronyParams *p, double t)
 {
     double g = prony_c0(p);
-    for (int i = 0; i < PRONY_TERMS; ++i) g += p->c[i] * exp(-p->nu[i] * t);
+    for (int i = 0; i < p->n; ++i) g += p->c[i] * exp(-p->nu[i] * t);
     return g;
 }
 
-void qlv_history_rates(const PronyParams *p, double sigma_e, const double h[PRONY_TERMS],
-                       double dh[PRONY_TERMS])
+void qlv_history_rates(const PronyParams *p, double sigma_e, const double *h,
+                       double *dh)
 {
-    for (int i = 0; i < PRONY_TERMS; ++i) dh[i] = -p->nu[i] * (p->c[i] * sigma_e + h[i]);
+    for (int i = 0; i < p->n; ++i) dh[i] = -p->nu[i] * (p->c[i] * sigma_e + h[i]);
 }
 
-void qlv_relaxed_history(const PronyParams *p, double sigma_e, double h[PRONY_TERMS])
+void qlv_relaxed_history(const PronyParams *p, double sigma_e, double *h)
 {
-    for (int i = 0; i < PRONY_TERMS; ++i) h[i] = -p->c[i] * sigma_e;
+    for (int i = 0; i < p->n; ++i) h[i] = -p->c[i] * sigma_e;
 }
 
-double qlv_stress(double sigma_e, const double h[PRONY_TERMS])
+double qlv_stress(const PronyParams *p, double sigma_e, const double *h)
 {
     double s = sigma_e;
-    for (int i = 0; i < PRONY_TERMS; ++i) s += h[i];
+    for (int i = 0; i < p->n; ++i) s += h[i];
     return s;
+}
+
+void qlv_history_advance(const PronyParams *p, double sigma_from, double sigma_to, double dt, double *h)
+{
+    /* sigma_e = s0 + s' tau: the particular solution h_p = -c (sigma_e - s'/nu),
+     * and h - h_p decays as exp(-nu tau) */
+    const double slope = dt > 0.0 ? (sigma_to - sigma_from) / dt : 0.0;
+    for (int i = 0; i < p->n; ++i) {
+        const double nu = p->nu[i], c = p->c[i];
+        const double decay = exp(-nu * dt);
+        const double lag = c * slope / nu; /* h_p = -c sigma_e + lag */
+        h[i] = decay * (h[i] + c * sigma_from - lag) - c * sigma_to + lag;
+    }
 }
 
 double qlv_force(double z_ref, double y_ref, double lambda, double sigma)

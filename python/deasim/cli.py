@@ -4,7 +4,8 @@ paper (every experiment of the seed, with a report page), reference
 (compare with or rewrite the committed reference results), crosscheck (an
 FMI cross-check folder), design (the compliant frame and its hinges), sweep
 (parameter studies on Dask), fit (film constants from measured data) and
-bench (benchmarks)."""
+bench (benchmarks), identify and predict (film constants from lab tests,
+and their predictions)."""
 
 from __future__ import annotations
 
@@ -399,6 +400,10 @@ def build_parser() -> argparse.ArgumentParser:
     ft.add_argument("--starts", type=int, default=4, help="starts of the joint refinement (default 4)")
     ft.add_argument("--out", required=True, metavar="FITTED.json")
     ft.set_defaults(func=cmd_fit)
+
+    from deasim.film.commands import add_commands as add_film_commands
+
+    add_film_commands(sub)
 
     b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
     b.add_argument("--repeats", type=int, default=5)

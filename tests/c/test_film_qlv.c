@@ -2,8 +2,8 @@
 #include "check.h"
 #include "film_qlv.h"
 
-static const OgdenParams OG = {{103800.0, 4.27}, {1.788, 6.696}};
-static const PronyParams PR = {{0.397, 0.381}, {1.333, 0.0754}};
+static const OgdenParams OG = {2, {103800.0, 4.27}, {1.788, 6.696}};
+static const PronyParams PR = {2, {0.397, 0.381}, {1.333, 0.0754}};
 static const double LP = 3.0;
 
 static double sigma_of(double lambda) { return ogden_stress(&OG, lambda, LP); }
@@ -11,7 +11,7 @@ static double sigma_of(double lambda) { return ogden_stress(&OG, lambda, LP); }
 int main(void)
 {
     /* eq. (13) by hand for one term */
-    const OgdenParams one = {{1000.0, 0.0}, {2.0, 1.0}};
+    const OgdenParams one = {2, {1000.0, 0.0}, {2.0, 1.0}};
     CHECK_CLOSE(ogden_stress(&one, 2.0, 3.0), 1000.0 * (4.0 - 1.0 / 36.0), 1e-15, 0.0);
     /* no prestretch, no stretch: no stress */
     CHECK_CLOSE(ogden_stress(&OG, 1.0, 1.0), 0.0, 0.0, 1e-12);
@@ -28,22 +28,22 @@ int main(void)
 
     /* a film at rest is relaxed: the history does not move and the stress is c0 sigma_e */
     const double se = sigma_of(5.0);
-    double h[PRONY_TERMS], dh[PRONY_TERMS];
+    double h[PRONY_MAX_TERMS], dh[PRONY_MAX_TERMS];
     qlv_relaxed_history(&PR, se, h);
     qlv_history_rates(&PR, se, h, dh);
     CHECK_CLOSE(dh[0], 0.0, 0.0, 1e-12 * se);
     CHECK_CLOSE(dh[1], 0.0, 0.0, 1e-12 * se);
-    CHECK_CLOSE(qlv_stress(se, h), prony_c0(&PR) * se, 1e-14, 0.0);
+    CHECK_CLOSE(qlv_stress(&PR, se, h), prony_c0(&PR) * se, 1e-14, 0.0);
 
     /* step response: h(t) in closed form over a hold gives sigma_e g(t)
      * (integrate the linear history ODE exactly) */
-    const double h0[PRONY_TERMS] = {0.0, 0.0};
+    const double h0[PRONY_MAX_TERMS] = {0.0, 0.0};
     qlv_history_rates(&PR, se, h0, dh);
     CHECK_CLOSE(dh[0], -1.333 * 0.397 * se, 1e-15, 0.0);
     const double t = 3.0;
-    double ht[PRONY_TERMS];
-    for (int i = 0; i < PRONY_TERMS; ++i) ht[i] = -PR.c[i] * se * (1.0 - exp(-PR.nu[i] * t));
-    CHECK_CLOSE(qlv_stress(se, ht), se * prony_relaxation(&PR, t), 1e-14, 0.0);
+    double ht[PRONY_MAX_TERMS];
+    for (int i = 0; i < PR.n; ++i) ht[i] = -PR.c[i] * se * (1.0 - exp(-PR.nu[i] * t));
+    CHECK_CLOSE(qlv_stress(&PR, se, ht), se * prony_relaxation(&PR, t), 1e-14, 0.0);
 
     /* eq. (23): F = z' y' sigma / lambda */
     CHECK_CLOSE(qlv_force(5e-4, 0.0333, 4.0, 2e5), 5e-4 * 0.0333 * 2e5 / 4.0, 1e-15, 0.0);
