@@ -112,6 +112,8 @@ void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference 
     dea_rebase_charge(m, y, from, to);
 }
 
+void model_solver_split(const Model *m, int *n_solved, int *n_quad) { dea_solved_states(m, n_solved, n_quad); }
+
 /* On a Co-Simulation step the deficit refers to the trajectory itself
  * (ref is where the step began, re-expressed by the core). */
 void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
@@ -119,18 +121,24 @@ void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const
 {
     (void)ref;
     const DeaTrajectory d = trajectory(tr);
-    dea_rhs_states(m, &d, t, y, ydot);
+    if (m->all_solved) dea_rhs(m, &d, t, y, ydot);
+    else dea_rhs_states(m, &d, t, y, ydot);
 }
 
 void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
                            const double *y, double *J)
 {
     (void)ref;
+    const DeaTrajectory d = trajectory(tr);
+    if (m->all_solved) { /* every state: dea_jacobian as it is */
+        double full[DEA_NSTATES][DEA_NSTATES];
+        dea_jacobian(m, &d, t, y, full);
+        memcpy(J, full, sizeof full);
+        return;
+    }
     /* the solved block of dea_jacobian: the charge deficit and the two
      * histories do not couple */
-    const DeaTrajectory d = trajectory(tr);
     const double C = film_capacitance(&m->geom, dea_trajectory_position(&d, t));
-    (void)y;
     for (int i = 0; i < DEA_NODE * DEA_NODE; ++i) J[i] = 0.0;
     J[ST_U * DEA_NODE + ST_U] = film_charge_rate_dq(&m->circ, C);
     J[ST_H1 * DEA_NODE + ST_H1] = -m->prony.nu[0];
@@ -152,7 +160,9 @@ void model_roots(const Model *m, const ModelTrajectory *tr, double t, const Mode
     const DeaTrajectory d = trajectory(tr);
     const DeaPoint p = dea_point_on(&d, t);
     double yy[DEA_NSTATES] = {0};
-    for (int i = 0; i < DEA_NODE; ++i) yy[i] = y[i];
+    int n_solved, n_quad;
+    dea_solved_states(m, &n_solved, &n_quad);
+    for (int i = 0; i < n_solved; ++i) yy[i] = y[i];
     dea_roots(m, &p, yy, g);
 }
 

@@ -25,7 +25,7 @@
 /* Continuous states (Model Exchange; in Co-Simulation CVODE solves the
  * first MODEL_NSOLVED and integrates the rest as quadratures). */
 #define MODEL_NSTATES DEA_NSTATES
-#define MODEL_NSOLVED DEA_NODE
+#define MODEL_NSOLVED DEA_NODE /* of a two-term film; model_solver_split says it at run time */
 #define MODEL_NINPUTS 4
 /* Root functions for an early return in FMI 3 Co-Simulation: the film
  * losing tension (F_f = 0) and the field reaching film.E_breakdown. */
@@ -45,7 +45,7 @@
 #define DEP_V DEP_IN(2)
 #define DEP_A DEP_IN(3)
 #define DEP_U DEP_ST(ST_U)
-#define DEP_H (DEP_ST(ST_H1) | DEP_ST(ST_H2))
+#define DEP_H (DEP_ST(ST_H1) | DEP_ST(ST_H2) | DEP_ST(ST_H3) | DEP_ST(ST_H4))
 
 typedef DeaParams ModelParams;
 typedef DeaInputs ModelInputs;
@@ -99,6 +99,8 @@ typedef DeaOutputPartials ModelOutputPartials;
     X(141, "state.q", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge on the electrodes (eq. 4), the same in every interface (Co-Simulation integrates it internally as its deficit from k C_DE(x) V_B, k = R_L / (R_E + R_L))") \
     X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1, sigma_21 - c1 sigma_e (eqs. 19-22)") \
     X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2, sigma_22 - c2 sigma_e (eqs. 19-22)") \
+    X(144, "state.h3", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H3, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 3 (0 unless prony.c3 > 0)") \
+    X(145, "state.h4", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H4, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 4 (0 unless prony.c4 > 0)") \
     X(151, "der(state.q)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_U, 141, "Rate of the charge, (V_B - q / C_DE) / R_E - q / (C_DE R_L) (eq. 4)") \
     X(152, "der(state.h1)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H1, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H1), 142, "Rate of the branch-1 history, -nu1 (c1 sigma_e + h1)") \
     X(153, "der(state.h2)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H2, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H2), 143, "Rate of the branch-2 history, -nu2 (c2 sigma_e + h2)") \
@@ -106,6 +108,8 @@ typedef DeaOutputPartials ModelOutputPartials;
     X(155, "der(E_RE)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_ERE, "W", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_U, 117, "Power lost in the electrodes, R_E i_B^2") \
     X(156, "der(E_RL)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_ERL, "W", 0, RANGE_ANY, DEP_X | DEP_U, 118, "Power lost by leakage, V_DE^2 / R_L") \
     X(157, "der(W_em)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_WEM, "W", 0, RANGE_ANY, DEP_X | DEP_V | DEP_U, 119, "Electrical power turned into mechanical work, -F_em v") \
+    X(158, "der(state.h3)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H3, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H3), 144, "Rate of the branch-3 history, -nu3 (c3 sigma_e + h3)") \
+    X(159, "der(state.h4)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H4, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H4), 145, "Rate of the branch-4 history, -nu4 (c4 sigma_e + h4)") \
     \
     DEA_PARAMETER_ROWS(X, DEA_FIELD) \
     \

@@ -51,6 +51,10 @@
     X(232, "prony.nu1", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.nu1), "1/s", 2.08, RANGE_POSITIVE, DEP_NONE, 0, "Prony rate nu_1 (eq. 14)") \
     X(233, "prony.c2", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.c2), "1", 0.102, RANGE_FRACTION, DEP_NONE, 0, "Prony coefficient c_2 (eq. 14)") \
     X(234, "prony.nu2", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.nu2), "1/s", 0.177, RANGE_POSITIVE, DEP_NONE, 0, "Prony rate nu_2 (eq. 14)") \
+    X(235, "prony.c3", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.c3), "1", 0.0, RANGE_FRACTION, DEP_NONE, 0, "Prony coefficient c_3 of an optional third branch (eq. 14); 0: the seed's two branches, at no cost") \
+    X(236, "prony.nu3", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.nu3), "1/s", 1.0, RANGE_POSITIVE, DEP_NONE, 0, "Prony rate nu_3 of the optional third branch (eq. 14)") \
+    X(237, "prony.c4", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.c4), "1", 0.0, RANGE_FRACTION, DEP_NONE, 0, "Prony coefficient c_4 of an optional fourth branch (eq. 14); 0: none") \
+    X(238, "prony.nu4", REAL, PARAMETER, FIXED, EXACT, MODEL, F(prony.nu4), "1/s", 1.0, RANGE_POSITIVE, DEP_NONE, 0, "Prony rate nu_4 of the optional fourth branch (eq. 14)") \
     X(241, "frame.enabled", BOOLEAN, PARAMETER, FIXED, EXACT, MODEL, F(frame.enabled), "", 1, RANGE_BOOLEAN, DEP_NONE, 0, "false: the film specimen alone, F_s = 0") \
     X(242, "frame.r_c", REAL, PARAMETER, FIXED, EXACT, MODEL, F(frame.r_c), "m", 0.05292, RANGE_POSITIVE, DEP_NONE, 0, "Crank length") \
     X(243, "frame.r_r", REAL, PARAMETER, FIXED, EXACT, MODEL, F(frame.r_r), "m", 0.06, RANGE_POSITIVE, DEP_NONE, 0, "Connecting-rod length") \

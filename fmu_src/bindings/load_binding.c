@@ -89,44 +89,57 @@ int model_check_reference(const Model *m, const ModelReference *ref, char *msg, 
     return 0;
 }
 
+void model_solver_split(const Model *m, int *n_solved, int *n_quad) { load_solved_states(m, n_solved, n_quad); }
+
+/* The solver's state (its first n_solved entries) as a whole state, the
+ * quadratures at 0 (no rate depends on them). */
+static int solved_view(const Model *m, const double *y, double full[MODEL_NSTATES])
+{
+    int n_solved, n_quad;
+    load_solved_states(m, &n_solved, &n_quad);
+    memset(full, 0, sizeof(double) * MODEL_NSTATES);
+    memcpy(full, y, sizeof(double) * (size_t)n_solved);
+    return n_solved;
+}
+
 void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                       double *ydot)
 {
     (void)t;
-    double full[MODEL_NSTATES] = {0}, rates[MODEL_NSTATES];
-    memcpy(full, y, sizeof(double) * MODEL_NSOLVED);
+    double full[MODEL_NSTATES], rates[MODEL_NSTATES];
+    const int n = solved_view(m, y, full);
     load_rates(m, &tr->in, ref, full, rates);
-    memcpy(ydot, rates, sizeof(double) * MODEL_NSOLVED);
+    memcpy(ydot, rates, sizeof(double) * (size_t)n);
 }
 
 void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
                            const double *y, double *J)
 {
     (void)t;
-    double full[MODEL_NSTATES] = {0};
-    memcpy(full, y, sizeof(double) * MODEL_NSOLVED);
+    double full[MODEL_NSTATES];
+    const int n = solved_view(m, y, full);
     double Jf[MODEL_NSTATES][MODEL_NSTATES], Jin[MODEL_NSTATES][MODEL_NINPUTS];
     load_rates_partials(m, &tr->in, ref, full, Jf, Jin);
-    for (int i = 0; i < MODEL_NSOLVED; ++i)
-        for (int j = 0; j < MODEL_NSOLVED; ++j) J[i * MODEL_NSOLVED + j] = Jf[i][j];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) J[i * n + j] = Jf[i][j];
 }
 
 void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
                             const double *y, double *rates)
 {
     (void)t;
-    double full[MODEL_NSTATES] = {0}, all[MODEL_NSTATES];
-    memcpy(full, y, sizeof(double) * MODEL_NSOLVED);
+    double full[MODEL_NSTATES], all[MODEL_NSTATES];
+    const int n = solved_view(m, y, full);
     load_rates(m, &tr->in, ref, full, all);
-    memcpy(rates, all + MODEL_NSOLVED, sizeof(double) * (MODEL_NSTATES - MODEL_NSOLVED));
+    memcpy(rates, all + n, sizeof(double) * LOAD_NQUAD);
 }
 
 void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                  double *g)
 {
     (void)t;
-    double full[MODEL_NSTATES] = {0};
-    memcpy(full, y, sizeof(double) * MODEL_NSOLVED);
+    double full[MODEL_NSTATES];
+    solved_view(m, y, full);
     load_roots(m, &tr->in, ref, full, g);
 }
 

@@ -37,7 +37,7 @@
 #define DEP_V_B DEP_IN(LIN_V_B)
 #define DEP_F_EXT DEP_IN(LIN_F_EXT)
 #define DEP_U DEP_ST(LS_U)
-#define DEP_H (DEP_ST(LS_H1) | DEP_ST(LS_H2))
+#define DEP_H (DEP_ST(LS_H1) | DEP_ST(LS_H2) | DEP_ST(LS_H3) | DEP_ST(LS_H4))
 #define DEP_X DEP_ST(LS_X)
 #define DEP_V DEP_ST(LS_V)
 /* the acceleration (and the stops' force) depends on every force */
@@ -92,6 +92,8 @@ typedef LoadOutputPartials ModelOutputPartials;
     X(141, "state.q", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge on the electrodes (eq. 4), the same in every interface (Co-Simulation integrates it internally as its deficit from k C_DE(x) V_B, k = R_L / (R_E + R_L))") \
     X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1 (eqs. 19-22)") \
     X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2 (eqs. 19-22)") \
+    X(144, "state.h3", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H3, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 3 (0 unless prony.c3 > 0)") \
+    X(145, "state.h4", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H4, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 4 (0 unless prony.c4 > 0)") \
     X(161, "x", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, x, "m", 0, RANGE_ANY, DEP_X, 0, "Platform position = actuator length = slider position r_s (a state)") \
     X(162, "v", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, v, "m/s", 0, RANGE_ANY, DEP_V, 0, "Platform velocity (a state)") \
     X(163, "a", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, a, "m/s2", 0, RANGE_ANY, DEP_A, 0, "Platform acceleration from the equation of motion (eq. 30 with the platform free); 0 at a stop") \
@@ -118,6 +120,8 @@ typedef LoadOutputPartials ModelOutputPartials;
     X(191, "der(E_damp)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_EDAMP, "W", 0, RANGE_ANY, DEP_V, 169, "Power dissipated in the load's damper, load.c v^2") \
     X(192, "der(W_ve)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_WVE, "W", 0, RANGE_ANY, DEP_X | DEP_H | DEP_V, 170, "Power into the viscoelastic film, F_ve v") \
     X(193, "der(E_impact)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_EIMP, "W", 0, RANGE_ANY, DEP_NONE, 171, "0: the impacts' losses are events") \
+    X(194, "der(state.h3)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_H3, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(LS_H3), 144, "Rate of the branch-3 history") \
+    X(195, "der(state.h4)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, LS_H4, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(LS_H4), 145, "Rate of the branch-4 history") \
     \
     DEA_PARAMETER_ROWS(X, LOAD_FILM_FIELD) \
     X(261, "x_start", REAL, PARAMETER, FIXED, EXACT, MODEL, x_start, "m", 0.014, RANGE_POSITIVE, DEP_NONE, 0, "Initial platform position, at rest, between the stops") \

@@ -103,6 +103,11 @@ ModelReference model_physical_reference(const ModelReference *current);
  * GetNominalsOfContinuousStates: they never change within a run). */
 void model_nominals(const Model *m, double nominal[MODEL_NSTATES]);
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to);
+/* How many of the states CVODE solves in Co-Simulation (the first
+ * n_solved) and how many after them are quadratures: MODEL_NSOLVED and
+ * MODEL_NSTATES - MODEL_NSOLVED, unless the parameters ask for more solved
+ * states (a film with more Prony branches); fixed once the model is built. */
+void model_solver_split(const Model *m, int *n_solved, int *n_quad);
 /* Co-Simulation along a trajectory, the state referring to ref: the rates
  * of the solved states, their Jacobian (row-major), the quadratures' rates;
  * and, in any interface, the root functions (of the solved states, which

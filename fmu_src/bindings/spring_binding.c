@@ -88,6 +88,13 @@ int model_check_reference(const Model *m, const ModelReference *ref, char *msg, 
     return 0;
 }
 
+void model_solver_split(const Model *m, int *n_solved, int *n_quad)
+{
+    (void)m;
+    *n_solved = MODEL_NSOLVED;
+    *n_quad = MODEL_NSTATES - MODEL_NSOLVED;
+}
+
 void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                       double *ydot)
 {

@@ -77,6 +77,7 @@ static double solver_tolerance(double rtol) { return fmin(rtol, fmax(0.1 * rtol,
 static InstStatus restart_solver(Instance *c, const char *fn, double t, const double *y, const ModelReference *ref,
                                  const SolverLimits *lim)
 {
+    if (core_fit_solver(c, fn) != INST_OK) return INST_ERROR;
     double scale[MODEL_NSTATES];
     const ModelInputs at = model_inputs_at(&c->ctx->traj, t);
     model_scales(&c->model, &at, y, scale);

@@ -202,6 +202,30 @@ static void cb_roots(double t, const double *y, double *g, void *user)
 
 /* ---- life cycle ------------------------------------------------------------------ */
 
+static Solver *new_solver(Instance *c, int n_solved, int n_quad)
+{
+    const SolverProblem problem = {n_solved, n_quad, MODEL_NROOTS, cb_rhs, cb_jacobian, cb_quadratures, cb_roots, c->ctx};
+    return solver_create(&problem, c->msg, sizeof c->msg);
+}
+
+InstStatus core_fit_solver(Instance *c, const char *fn)
+{
+    /* the split is the model's (its parameters may ask CVODE to solve more
+     * states): the solver is made again when it changes, before a restart */
+    int want_solved, want_quad, n_solved, n_quad;
+    model_solver_split(&c->model, &want_solved, &want_quad);
+    solver_shape(c->solver, &n_solved, &n_quad);
+    if (want_solved == n_solved && want_quad == n_quad) return INST_OK;
+    Solver *fresh = new_solver(c, want_solved, want_quad);
+    if (!fresh) {
+        LOG_ERR(c, "%s: %s", fn, c->msg);
+        return INST_ERROR;
+    }
+    solver_free(c->solver);
+    c->solver = fresh;
+    return INST_OK;
+}
+
 Instance *inst_new(InstKind kind, const char *name, const char *token, InstLogger logger, const void *env,
                    size_t env_size, int logging_on, int early_return_allowed, const char *function)
 {
@@ -235,11 +259,9 @@ Instance *inst_new(InstKind kind, const char *name, const char *token, InstLogge
     set_defaults(&c->s, kind);
     ctx->model = &c->model;
     ctx->watch_early = c->early_return_allowed;
-    const SolverProblem problem = {MODEL_NSOLVED, MODEL_NSTATES - MODEL_NSOLVED, MODEL_NROOTS, cb_rhs,
-                                   cb_jacobian,   cb_quadratures,                cb_roots,     ctx};
     c->ctx = ctx;
     if (kind == KIND_CO_SIMULATION) {
-        c->solver = solver_create(&problem, c->msg, sizeof c->msg);
+        c->solver = new_solver(c, MODEL_NSOLVED, MODEL_NSTATES - MODEL_NSOLVED);
         if (!c->solver) {
             LOG_ERR(c, "%s: %s", function, c->msg);
             inst_free(c);

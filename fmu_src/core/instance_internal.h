@@ -67,6 +67,8 @@ double core_stored_value(DynState *s, const VarInfo *v);
 /* The variable of a value reference of that type, or NULL (logged). */
 const VarInfo *core_lookup(Instance *c, const char *fn, unsigned vr, VarType type);
 int core_build_model(const DynState *s, Model *m, char *msg, size_t len);
+/* Co-Simulation: the solver made for the model's split of its states. */
+InstStatus core_fit_solver(Instance *c, const char *fn);
 InstStatus core_ensure_model(Instance *c, const char *fn);
 SolverLimits core_solver_limits(const SolverParams *p);
 /* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's

@@ -33,11 +33,37 @@ void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, d
     *x_max = hi;
 }
 
+const int DEA_HISTORY_STATE[DEA_PRONY_TERMS] = {ST_H1, ST_H2, ST_H3, ST_H4};
+
+/* The history stresses of the film's Prony branches, gathered from the
+ * state (two-term films read them in place: ST_H1, ST_H2 are adjacent). */
+static const double *histories(const DeaModel *m, const double *y, double h[DEA_PRONY_TERMS])
+{
+    if (m->prony.n <= 2) return &y[ST_H1];
+    for (int i = 0; i < m->prony.n; ++i) h[i] = y[DEA_HISTORY_STATE[i]];
+    return h;
+}
+
 static void voltage_limit_prepare(DeaModel *m);
+
+void dea_solved_states(const DeaModel *m, int *n_solved, int *n_quad)
+{
+    *n_solved = m->all_solved ? DEA_NSTATES : DEA_NODE;
+    *n_quad = m->all_solved ? 0 : DEA_NQUAD;
+}
 
 int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
 {
-    const double c_sum = p->prony.c1 + p->prony.c2;
+    const int extra_terms = p->prony.c3 != 0.0 || p->prony.c4 != 0.0;
+    const double c_sum = p->prony.c1 + p->prony.c2 + p->prony.c3 + p->prony.c4;
+    if (extra_terms && c_sum > 1.0) {
+        snprintf(msg, msg_len,
+                 "prony.c1 + prony.c2 + prony.c3 + prony.c4 = %s (c1 = %s, c2 = %s, c3 = %s, c4 = %s) is out of "
+                 "range: allowed range is [0, 1], so that c0 = 1 - sum c_i >= 0 (eq. 14)",
+                 TXT_NUM(c_sum), TXT_NUM(p->prony.c1), TXT_NUM(p->prony.c2), TXT_NUM(p->prony.c3),
+                 TXT_NUM(p->prony.c4));
+        return -1;
+    }
     if (c_sum > 1.0) {
         snprintf(msg, msg_len,
                  "prony.c1 + prony.c2 = %s (c1 = %s, c2 = %s) is out of range: allowed range "
@@ -63,7 +89,13 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
     m->ogden = (OgdenParams){p->ogden.mu3 != 0.0 ? 3 : 2, {p->ogden.mu1, p->ogden.mu2, p->ogden.mu3},
                              {p->ogden.alpha1, p->ogden.alpha2, p->ogden.alpha3}};
     m->ogden_film = ogden_prestretch(&m->ogden, p->film.lambda_p);
-    m->prony = (PronyParams){DEA_PRONY_TERMS, {p->prony.c1, p->prony.c2}, {p->prony.nu1, p->prony.nu2}};
+    /* branches 3 and 4 cost nothing unless given (c3, c4 != 0); then CVODE
+     * solves every state, since their histories follow the energies in the
+     * state vector */
+    const int n_prony = p->prony.c4 != 0.0 ? 4 : p->prony.c3 != 0.0 ? 3 : 2;
+    m->prony = (PronyParams){n_prony, {p->prony.c1, p->prony.c2, p->prony.c3, p->prony.c4},
+                             {p->prony.nu1, p->prony.nu2, p->prony.nu3, p->prony.nu4}};
+    m->all_solved = n_prony > 2;
     m->frame = (FrameParams){p->frame.r_c, p->frame.r_r, p->frame.r_s0,
                              {p->frame.K1, p->frame.K2, p->frame.K3}};
     m->frame_enabled = p->frame.enabled != 0;
@@ -335,7 +367,10 @@ void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTA
 {
     /* the electrical steady state is a zero charge deficit */
     for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
-    if (m->relaxed_at_start) qlv_relaxed_history(&m->prony, elastic_stress(m, in->x), &y[ST_H1]);
+    if (!m->relaxed_at_start) return;
+    double h[DEA_PRONY_TERMS];
+    qlv_relaxed_history(&m->prony, elastic_stress(m, in->x), h);
+    for (int i = 0; i < m->prony.n; ++i) y[DEA_HISTORY_STATE[i]] = h[i];
 }
 
 double dea_charge(const DeaModel *m, const double y[DEA_NSTATES], const DeaChargeRef *ref)
@@ -368,13 +403,20 @@ static Electrical electrical_at(const DeaModel *m, const DeaTrajectory *tr, doub
     return e;
 }
 
+/* du/dt on the trajectory (eq. 4, deficit form). */
+static double deficit_rate(const DeaModel *m, const DeaTrajectory *tr, double t, double x, double u)
+{
+    const double C = film_capacitance(&m->geom, x);
+    const double dC_dt = film_capacitance_dx(&m->geom, x) * dea_trajectory_velocity(tr, t);
+    return film_deficit_rate(&m->circ, C, dC_dt, u, tr->V_B);
+}
+
 void dea_rhs_states(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
                     double ydot[DEA_NODE])
 {
+    /* a two-term film: u, h1, h2 are adjacent and CVODE's */
     const double x = dea_trajectory_position(tr, t);
-    const double C = film_capacitance(&m->geom, x);
-    const double dC_dt = film_capacitance_dx(&m->geom, x) * dea_trajectory_velocity(tr, t);
-    ydot[ST_U] = film_deficit_rate(&m->circ, C, dC_dt, y[ST_U], tr->V_B);
+    ydot[ST_U] = deficit_rate(m, tr, t, x, y[ST_U]);
     qlv_history_rates(&m->prony, elastic_stress(m, x), &y[ST_H1], &ydot[ST_H1]);
 }
 
@@ -388,10 +430,21 @@ void dea_energy_rates(const DeaModel *m, const DeaTrajectory *tr, double t, cons
     rates[ST_WEM - DEA_NODE] = -film_maxwell_force(&m->geom, e.q, e.x) * e.v;
 }
 
+/* The rates of the histories of every branch, scattered to their states
+ * (0 for branches the film does not have). */
+static void history_rates(const DeaModel *m, double sigma_e, const double *y, double ydot[DEA_NSTATES])
+{
+    double h[DEA_PRONY_TERMS], dh[DEA_PRONY_TERMS] = {0.0};
+    qlv_history_rates(&m->prony, sigma_e, histories(m, y, h), dh);
+    for (int i = 0; i < DEA_PRONY_TERMS; ++i) ydot[DEA_HISTORY_STATE[i]] = dh[i];
+}
+
 void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
              double ydot[DEA_NSTATES])
 {
-    dea_rhs_states(m, tr, t, y, ydot);
+    const double x = dea_trajectory_position(tr, t);
+    ydot[ST_U] = deficit_rate(m, tr, t, x, y[ST_U]);
+    history_rates(m, elastic_stress(m, x), y, ydot);
     dea_energy_rates(m, tr, t, y, &ydot[DEA_NODE]);
 }
 
@@ -404,8 +457,7 @@ void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const do
     for (int i = 0; i < DEA_NSTATES; ++i)
         for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
     J[ST_U][ST_U] = film_charge_rate_dq(&m->circ, e.C);
-    J[ST_H1][ST_H1] = -m->prony.nu[0];
-    J[ST_H2][ST_H2] = -m->prony.nu[1];
+    for (int b = 0; b < m->prony.n; ++b) J[DEA_HISTORY_STATE[b]][DEA_HISTORY_STATE[b]] = -m->prony.nu[b];
     J[ST_EB][ST_U] = tr->V_B * di_du;
     J[ST_ERE][ST_U] = 2.0 * m->circ.R_E * e.i_B * di_du;
     J[ST_ERL][ST_U] = 2.0 * e.V_DE / (e.C * m->circ.R_L);
@@ -428,7 +480,8 @@ void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double
     o->P_B = V_B * o->i_B;
     o->W_es = film_electrostatic_energy(o->C_DE, o->q);
 
-    o->sigma_ve = qlv_stress(&m->prony, elastic_stress(m, x), &y[ST_H1]);
+    double h[DEA_PRONY_TERMS];
+    o->sigma_ve = qlv_stress(&m->prony, elastic_stress(m, x), histories(m, y, h));
     o->F_ve = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, o->sigma_ve);
     o->F_em = film_maxwell_force(&m->geom, o->q, x);
     o->F_f = o->F_ve + o->F_em;
@@ -466,8 +519,7 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
     /* history stresses: the elastic stress at the current stretch, or the
      * moduli, whichever is larger, so that kPa and MPa films are alike */
     const double s = fmax(fabs(elastic_stress(m, in->x)), 1e-3 * ogden_modulus_scale(&m->ogden));
-    scale[ST_H1] = fmax(s, fabs(y[ST_H1]));
-    scale[ST_H2] = fmax(s, fabs(y[ST_H2]));
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b) scale[DEA_HISTORY_STATE[b]] = fmax(s, fabs(y[DEA_HISTORY_STATE[b]]));
     /* energies: the electrostatic energy scale C V^2 */
     for (int i = ST_EB; i <= ST_WEM; ++i) scale[i] = fmax(C * V * V, fabs(y[i]));
 }
@@ -477,7 +529,7 @@ void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
     const FilmGeometry *g = &m->geom;
     const double E = m->E_breakdown;
     nominal[ST_U] = g->eps * E * g->x_ref * g->lambda_p * g->y_ref;
-    nominal[ST_H1] = nominal[ST_H2] = ogden_modulus_scale(&m->ogden);
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b) nominal[DEA_HISTORY_STATE[b]] = ogden_modulus_scale(&m->ogden);
     const double energy = 0.5 * g->eps * E * E * g->x_ref * g->y_ref * g->z_ref;
     for (int i = ST_EB; i <= ST_WEM; ++i) nominal[i] = energy;
     /* a nominal must be > 0 and finite (FMI 2.0.4, 3.2.2): the magnitude
@@ -502,7 +554,7 @@ void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES]
     const double dC_dt = film_capacitance_dx(&m->geom, p->x) * p->v;
     ydot[ST_U] = film_deficit_rate(&m->circ, C, dC_dt, y[ST_U], p->V_ref);
     if (p->V_B != p->V_ref) ydot[ST_U] += (p->V_B - p->V_ref) / m->circ.R_E;
-    qlv_history_rates(&m->prony, elastic_stress(m, p->x), &y[ST_H1], &ydot[ST_H1]);
+    history_rates(m, elastic_stress(m, p->x), y, ydot);
     const double q = film_charge_from_deficit(&m->circ, y[ST_U], C, p->V_ref);
     const double V_DE = q / C;
     const double i_B = film_deficit_current(&m->circ, C, p->V_B, y[ST_U], C, p->V_ref);
@@ -564,9 +616,10 @@ void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA
     /* dh_i/dt = -nu_i (c_i sigma_e(x) + h_i) (eqs. 21-22) */
     const double lambda = film_stretch(&m->geom, p->x);
     const double dse_dx = ogden_stiffness_at(&m->ogden_film, lambda) / m->geom.x_ref;
-    for (int b = 0; b < DEA_PRONY_TERMS; ++b) {
-        J[ST_H1 + b][ST_H1 + b] = -m->prony.nu[b];
-        Jin[ST_H1 + b][IN_X] = -m->prony.nu[b] * m->prony.c[b] * dse_dx;
+    for (int b = 0; b < m->prony.n; ++b) {
+        const int h = DEA_HISTORY_STATE[b];
+        J[h][h] = -m->prony.nu[b];
+        Jin[h][IN_X] = -m->prony.nu[b] * m->prony.c[b] * dse_dx;
     }
     /* the energy rates: V_B i, R_E i^2, V_DE^2 / R_L, -F_em v */
     J[ST_EB][ST_U] = p->V_B * e.di_du;
@@ -609,16 +662,16 @@ void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[D
     dx->F_em = e.dF_dx, du->F_em = e.dF_du;
     /* the film, eq. (23): F_ve = z'y'/lambda (sigma_e + h1 + h2) */
     const double lambda = film_stretch(&m->geom, p->x);
-    const double sigma = qlv_stress(&m->prony, elastic_stress(m, p->x), &y[ST_H1]);
+    double h[DEA_PRONY_TERMS];
+    const double sigma = qlv_stress(&m->prony, elastic_stress(m, p->x), histories(m, y, h));
     const double area = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, 1.0);
     const double K_e = ogden_stiffness_at(&m->ogden_film, lambda);
     dx->sigma_ve = K_e / m->geom.x_ref;
     dx->F_ve = area * (K_e - sigma / lambda) / m->geom.x_ref;
-    for (int b = 0; b < DEA_PRONY_TERMS; ++b) {
-        d->by_state[ST_H1 + b].sigma_ve = 1.0;
-        d->by_state[ST_H1 + b].F_ve = area;
-        d->by_state[ST_H1 + b].F_f = area;
-        d->by_state[ST_H1 + b].F_a = area;
+    for (int b = 0; b < m->prony.n; ++b) {
+        DeaOutputs *dh = &d->by_state[DEA_HISTORY_STATE[b]];
+        dh->sigma_ve = 1.0;
+        dh->F_ve = dh->F_f = dh->F_a = area;
     }
     dx->F_f = dx->F_ve + dx->F_em, du->F_f = du->F_em;
     /* the frame, eqs. (26)-(38) */

@@ -32,7 +32,7 @@ typedef struct {
         double mu1, alpha1, mu2, alpha2, mu3, alpha3; /* mu3 = 0: the seed's two terms */
     } ogden;
     struct {
-        double c1, nu1, c2, nu2;
+        double c1, nu1, c2, nu2, c3, nu3, c4, nu4; /* c3 = c4 = 0: the seed's two terms */
     } prony;
     struct {
         int enabled;
@@ -61,14 +61,20 @@ enum {
     ST_ERE, /* energy lost in the electrodes, int R_E i_B^2 dt (J) */
     ST_ERL, /* energy lost by leakage, int V_DE^2 / R_L dt (J) */
     ST_WEM, /* electrical energy turned into mechanical work, -int F_em v dt (J) */
+    ST_H3,  /* Prony history stresses of branches 3 and 4 (Pa), for a film that */
+    ST_H4,  /* needs them (prony.c3, prony.c4 > 0); 0 otherwise */
     DEA_NSTATES
 };
-/* The first DEA_NODE states are CVODE's; the energy integrals after them are
- * quadratures (their rates do not feed back) integrated by the driver. */
+/* With the seed's two Prony terms the first DEA_NODE states are CVODE's and
+ * the DEA_NQUAD energy integrals after them are quadratures (their rates do
+ * not feed back) integrated by the driver; the last two states are unused
+ * and cost nothing.  With three or four terms CVODE solves every state
+ * (dea_solved_states). */
 #define DEA_NODE 3
-/* The Prony branches the actuator carries as states (ST_H1, ST_H2). */
-#define DEA_PRONY_TERMS 2
-#define DEA_NQUAD (DEA_NSTATES - DEA_NODE)
+#define DEA_NQUAD 4
+/* The Prony branches a film may have, and the states that carry them. */
+#define DEA_PRONY_TERMS PRONY_MAX_TERMS
+extern const int DEA_HISTORY_STATE[DEA_PRONY_TERMS];
 
 /* The coefficients of the voltage limit (dea_voltage_limit), from the
  * parameters: logarithms at x = 1 m and the closed form's factors. */
@@ -89,6 +95,7 @@ typedef struct {
     FrameReference frame_ref; /* undeflected joint angles, from frame */
     int frame_enabled;
     int relaxed_at_start;
+    int all_solved; /* three or four Prony terms: CVODE solves every state */
     double moving_mass; /* m_s + m_eq, eq. (30) */
     double g;
     double E_breakdown;
@@ -158,11 +165,17 @@ double dea_voltage_limit(const DeaModel *m, double x_max);
  * "... V <where> <x_max> m" (where: "at x up to", for instance). */
 int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *where, char *msg, size_t msg_len);
 
+/* How Co-Simulation's solver sees the states: the first n_solved are
+ * CVODE's, the n_quad after them quadratures (DEA_NODE and DEA_NQUAD with
+ * the seed's two Prony terms, all states and none with more). */
+void dea_solved_states(const DeaModel *m, int *n_solved, int *n_quad);
 /* Initial state at the inputs (contract: electrical steady state, film
  * relaxed or freshly stretched, energy integrals zero). */
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES]);
-/* Right-hand side of the ODE at time t on the trajectory: all states, or the
- * DEA_NODE solved ones, or the DEA_NQUAD energy rates (from the solved states). */
+/* Right-hand side of the ODE at time t on the trajectory: all states (what
+ * CVODE solves for a film of three or four Prony terms), or the DEA_NODE
+ * solved ones of a two-term film, or the DEA_NQUAD energy rates (from the
+ * solved states). */
 void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
              double ydot[DEA_NSTATES]);
 void dea_rhs_states(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],

@@ -10,8 +10,14 @@
 /* Where each state of the film (dea_model.h) sits in the load model's state. */
 static const int FROM_FILM[DEA_NSTATES] = {
     [ST_U] = LS_U, [ST_H1] = LS_H1, [ST_H2] = LS_H2, [ST_EB] = LS_EB,
-    [ST_ERE] = LS_ERE, [ST_ERL] = LS_ERL, [ST_WEM] = LS_WEM,
+    [ST_ERE] = LS_ERE, [ST_ERL] = LS_ERL, [ST_WEM] = LS_WEM, [ST_H3] = LS_H3, [ST_H4] = LS_H4,
 };
+
+void load_solved_states(const LoadModel *m, int *n_solved, int *n_quad)
+{
+    *n_solved = m->film.all_solved ? LOAD_NSTATES : LOAD_NSOLVED;
+    *n_quad = m->film.all_solved ? 0 : LOAD_NQUAD;
+}
 
 static void film_view(const double y[LOAD_NSTATES], double yd[DEA_NSTATES])
 {
@@ -177,8 +183,8 @@ void load_rates_partials(const LoadModel *m, const LoadInputs *in, const LoadRef
     J[LS_EDAMP][LS_V] = 2.0 * m->c * v;
     J[LS_WVE][LS_V] = e.film.F_ve;
     J[LS_WVE][LS_X] = dd.by_input[IN_X].F_ve * v;
-    J[LS_WVE][LS_H1] = dd.by_state[ST_H1].F_ve * v;
-    J[LS_WVE][LS_H2] = dd.by_state[ST_H2].F_ve * v;
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b)
+        J[LS_WVE][FROM_FILM[DEA_HISTORY_STATE[b]]] = dd.by_state[DEA_HISTORY_STATE[b]].F_ve * v;
 }
 
 static double load_potential(const LoadModel *m, double x)

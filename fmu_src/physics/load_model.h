@@ -63,9 +63,15 @@ enum {
     LS_EDAMP, /* dissipated in the load's damper, int c v^2 dt (J) */
     LS_WVE,   /* work done on the viscoelastic film, int F_ve v dt (J) */
     LS_EIMP,  /* kinetic energy lost in impacts on the stops (J); changes only at events */
+    LS_H3,    /* Prony history stresses of branches 3 and 4 (Pa): 0 unless the film has them */
+    LS_H4,
     LOAD_NSTATES
 };
-#define LOAD_NSOLVED 5 /* u, h1, h2, x, v: CVODE's; the energies are quadratures */
+/* With the seed's two Prony terms: u, h1, h2, x, v are CVODE's and the
+ * LOAD_NQUAD energies after them quadratures (h3, h4 unused, at no cost);
+ * with three or four terms CVODE solves every state (load_solved_states). */
+#define LOAD_NSOLVED 5
+#define LOAD_NQUAD 8
 
 /* Where the platform is: free, resting against a stop, or clamped. */
 enum { CONTACT_NONE, CONTACT_MIN, CONTACT_MAX, CONTACT_CLAMPED };
@@ -93,6 +99,8 @@ enum { LIN_V_B, LIN_F_EXT, LOAD_NINPUTS };
  * the film and frame as dea_model_build does, the stops ordered and inside
  * the film's and the frame's domain, x_start between them, e in [0, 1].
  * Returns 0, or -1 with a message naming the values and the allowed range. */
+/* The first n_solved states are CVODE's in Co-Simulation, the n_quad after them quadratures. */
+void load_solved_states(const LoadModel *m, int *n_solved, int *n_quad);
 int load_model_build(const LoadParams *p, LoadModel *m, char *msg, size_t msg_len);
 
 /* The initial state: at rest at x_start, the film as in the first FMU; in

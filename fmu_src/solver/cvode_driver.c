@@ -192,6 +192,12 @@ void solver_free(Solver *s)
 
 void solver_set_user(Solver *s, void *user) { s->problem.user = user; }
 
+void solver_shape(const Solver *s, int *n_solved, int *n_quad)
+{
+    *n_solved = s->problem.n_solved;
+    *n_quad = s->problem.n_quad;
+}
+
 int solver_restart(Solver *s, double t, const double *y, const double *scale, double rtol,
                    const SolverLimits *lim, int use_roots, char *msg, size_t msg_len)
 {

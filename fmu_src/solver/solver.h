@@ -50,6 +50,8 @@ typedef struct Solver Solver;
 /* Creates the solver of a problem (copied); NULL with msg on failure. */
 Solver *solver_create(const SolverProblem *problem, char *msg, size_t msg_len);
 void solver_free(Solver *s);
+/* The problem's size: solved states and quadratures. */
+void solver_shape(const Solver *s, int *n_solved, int *n_quad);
 /* The user data the callbacks receive, replaced (the instance moves). */
 void solver_set_user(Solver *s, void *user);
 /* (Re)starts the integration at t from y (solved states, then

@@ -19,6 +19,27 @@ static DeaParams defaults(void)
     return p;
 }
 
+static void check_jacobian(const DeaModel *m)
+{
+    const DeaTrajectory mv = {0.0, 0.02, 0.001, 0.0005, 3000.0};
+    double yy[DEA_NSTATES] = {2e-9, -3e4, -1e4, 1e-3, 1e-4, 1e-8, 1e-5, -2e3, -5e2};
+    double J[DEA_NSTATES][DEA_NSTATES];
+    dea_jacobian(m, &mv, 0.3, yy, J);
+    for (int j = 0; j < DEA_NSTATES; ++j) {
+        double yp[DEA_NSTATES], ym[DEA_NSTATES], fp[DEA_NSTATES], fm[DEA_NSTATES];
+        memcpy(yp, yy, sizeof yy);
+        memcpy(ym, yy, sizeof yy);
+        const double hj = 1e-6 * fabs(yy[j]);
+        yp[j] += hj, ym[j] -= hj;
+        dea_rhs(m, &mv, 0.3, yp, fp);
+        dea_rhs(m, &mv, 0.3, ym, fm);
+        for (int i = 0; i < DEA_NSTATES; ++i) {
+            const double fd = (fp[i] - fm[i]) / (2.0 * hj);
+            CHECK_CLOSE(J[i][j], fd, 1e-6, 1e-9 * fabs(J[i][i]) + 1e-300);
+        }
+    }
+}
+
 static int refused(DeaParams p, const char *needle)
 {
     DeaModel m;
@@ -109,7 +130,7 @@ int main(void)
 
     /* the deficit RHS is eq. (4) for q = u + k C V_B on a moving trajectory */
     DeaTrajectory moving = {0.0, 0.02, 0.002, 0.0, 3000.0};
-    double yu[DEA_NSTATES] = {1e-9, 0, 0, 0, 0, 0, 0}, fu[DEA_NSTATES];
+    double yu[DEA_NSTATES] = {1e-9, 0, 0, 0, 0, 0, 0, 0, 0}, fu[DEA_NSTATES];
     dea_rhs(&m, &moving, 0.5, yu, fu);
     const double xt = dea_trajectory_position(&moving, 0.5), Ct = film_capacitance(&m.geom, xt);
     const double qt = yu[ST_U] + film_divider(&m.circ) * Ct * 3000.0;
@@ -127,23 +148,20 @@ int main(void)
     CHECK_CLOSE(hi, 0.02 + 0.01 * 0.5 - 0.5 * 0.02 * 0.25, 1e-14, 0.0);
     CHECK_CLOSE(lo, 0.02, 1e-14, 0.0);
 
-    /* analytic Jacobian against finite differences, on a moving trajectory */
-    DeaTrajectory mv = {0.0, 0.02, 0.001, 0.0005, 3000.0};
-    double yy[DEA_NSTATES] = {2e-9, -3e4, -1e4, 1e-3, 1e-4, 1e-8, 1e-5};
-    double J[DEA_NSTATES][DEA_NSTATES];
-    dea_jacobian(&m, &mv, 0.3, yy, J);
-    for (int j = 0; j < DEA_NSTATES; ++j) {
-        double yp[DEA_NSTATES], ym[DEA_NSTATES], fp[DEA_NSTATES], fm[DEA_NSTATES];
-        memcpy(yp, yy, sizeof yy);
-        memcpy(ym, yy, sizeof yy);
-        const double hj = 1e-6 * fabs(yy[j]);
-        yp[j] += hj, ym[j] -= hj;
-        dea_rhs(&m, &mv, 0.3, yp, fp);
-        dea_rhs(&m, &mv, 0.3, ym, fm);
-        for (int i = 0; i < DEA_NSTATES; ++i) {
-            const double fd = (fp[i] - fm[i]) / (2.0 * hj);
-            CHECK_CLOSE(J[i][j], fd, 1e-6, 1e-9 * fabs(J[i][i]) + 1e-300);
-        }
-    }
+    /* analytic Jacobian against finite differences, on a moving trajectory:
+     * the seed's two-term film, and one of four Prony terms */
+    check_jacobian(&m);
+    DeaParams p4 = defaults();
+    p4.prony.c3 = 0.1, p4.prony.nu3 = 20.0, p4.prony.c4 = 0.05, p4.prony.nu4 = 0.002;
+    DeaModel m4;
+    CHECK(dea_model_build(&p4, &m4, msg, sizeof msg) == 0);
+    CHECK(m4.all_solved && m4.prony.n == 4 && !m.all_solved && m.prony.n == 2);
+    check_jacobian(&m4);
+    /* a relaxed four-term film rests: every history's rate vanishes */
+    double y4[DEA_NSTATES], f4[DEA_NSTATES];
+    dea_initial_state(&m4, &in, y4);
+    dea_rhs(&m4, &tr, 0.0, y4, f4);
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b) CHECK_CLOSE(f4[DEA_HISTORY_STATE[b]], 0.0, 0.0, 1e-9);
+    CHECK(y4[ST_H4] != 0.0 && y[ST_H3] == 0.0 && y[ST_H4] == 0.0);
     return check_report("dea_model");
 }

@@ -61,13 +61,16 @@ for _speed, _duration in ((0.1, 60.0), (1.0, 30.0), (5.0, 8.0), (20.0, 8.0)):
     ALL[f"steady-{_speed:g}mm/s-{_duration:g}s"] = (lambda s=_speed, d=_duration: steady_ramp(s, d))
 
 
-# Known and open (issue 28): at rtol 1e-8 on these three drives q and E_B end
-# 1.06 to 2.2 times the bar (1e-7 of their range) off; every other rtol and
-# case holds.  A thousandth of today's energy nominal brings them within it
-# (README, Model Exchange's accuracy), but makes a smooth motion sampled at
-# 1 ms ask for 8 times as many step events, so it is not taken yet.
-KNOWN = {c: "q, E_B 1.06-2.2x the bar at rtol 1e-8 (issue 28, open)"
-         for c in ("ramp-hold-1mm/s", "ramp-hold-10mm/s", "steady-1mm/s-30s")}
+# Known and open (issue 28): at rtol 1e-8 q and E_B end up to 2 times the bar
+# (1e-7 of their range) off on some drives, at the ramp's end, where x has a
+# kink that a sampled table does not tell fmpy about.  Which drives miss
+# depends on the tolerance to within 15 %: two more states (the optional
+# Prony branches 3 and 4, zero here) shrink fmpy's error norm by sqrt(7/9),
+# and moved the misses from ramp-hold 1 and 10 mm/s and steady 1 mm/s to
+# these two; the FMU before them, run at rtol 1.134e-8, misses steady 5 mm/s
+# by the same 2.0 times.  Every other rtol and case holds.
+KNOWN = {c: "q, E_B 1.04-2.0x the bar at rtol 1e-8, at the ramp's end (issue 28, open)"
+         for c in ("steady-5mm/s-8s", "steady-20mm/s-8s")}
 
 
 @pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.xfail(reason=KNOWN[c], strict=True))

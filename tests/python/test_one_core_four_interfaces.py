@@ -46,7 +46,7 @@ def test_both_files_validate_and_have_both_interfaces(fmu_path, fmu3):
         assert md.variableNamingConvention == "structured"
         assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
         assert md.modelExchange.canGetAndSetFMUstate and md.modelExchange.canSerializeFMUstate
-        assert md.numberOfContinuousStates == 7 and md.numberOfEventIndicators == 0
+        assert md.numberOfContinuousStates == 9 and md.numberOfEventIndicators == 0
     assert md2.coSimulation.providesDirectionalDerivative and md2.modelExchange.providesDirectionalDerivative
     with zipfile.ZipFile(fmu3) as z:
         names = set(z.namelist())
@@ -150,9 +150,15 @@ def input_step(drv: Driver, known: str) -> float:
     return KNOWN_STEP[known] * max(1.0, abs(drv.get(known))) if known == "V_B" else KNOWN_STEP[known]
 
 
-def point(drv: Driver, V: float = 4500.0) -> None:
+# a film with every optional term in use (a third Ogden term, Prony branches
+# 3 and 4), so that every dependency the model structure declares is live
+EVERY_TERM = {"ogden.mu3": -800.0, "ogden.alpha3": -2.0, "prony.c3": 0.1, "prony.nu3": 5.0,
+              "prony.c4": 0.05, "prony.nu4": 0.01}
+
+
+def point(drv: Driver, V: float = 4500.0, params: dict | None = None) -> None:
     """An instance mid-run: moving, charged, the film relaxing, the frame deflected."""
-    assert drv.init(inputs={"x": 0.018, "V_B": 0.0}) == OK
+    assert drv.init(params=params, inputs={"x": 0.018, "V_B": 0.0}) == OK
     t = 0.0
     for k in range(6):
         drv.set_real({"x": 0.018 + 2e-3 * t + 0.5e-2 * t * t, "v": 2e-3 + 1e-2 * t, "a": 1e-2, "V_B": V})
@@ -166,7 +172,7 @@ def point(drv: Driver, V: float = 4500.0) -> None:
 def test_directional_derivatives_are_the_finite_differences_and_agree_with_model_structure(fmu_path, interface):
     drv = Driver(fmu_path, interface)
     try:
-        point(drv)
+        point(drv, params=EVERY_TERM)
         deps = declared_dependencies(drv)
         inputs = [v.name for v in drv.md.modelVariables if v.causality == "input"]
         states = [d.derivative.name for d in drv.derivatives]

@@ -293,10 +293,30 @@ def _statistics(law: FilmLaw, tests: Sequence[SpecimenTest], samples: Sequence[n
     return constants, corr
 
 
+THINNING = {"uniaxial": 0.5, "pure-shear": 1.0, "equibiaxial": 2.0}
+
+
+def thickness_stretch_range(tests: Sequence[SpecimenTest]) -> tuple[float, float]:
+    """The thickness stretches lambda_3 the tests reach: lambda^-b / lambda_p
+    (b = 1/2 uniaxial, 1 pure shear, 2 equibiaxial). The Ogden law's
+    constants are fitted there; elsewhere the law is an extrapolation."""
+    lo, hi = math.inf, 0.0
+    for t in tests:
+        lam = 1.0 + t.data.displacement / t.geometry.gauge_length
+        lam = lam[lam > 0]
+        l3 = lam ** -THINNING[t.geometry.mode] / t.geometry.prestretch
+        lo, hi = min(lo, float(l3.min())), max(hi, float(l3.max()))
+    return lo, hi
+
+
 def identify(tests: Sequence[SpecimenTest], ogden: int = 2, prony: int = 2,
              progress: Callable[[int, int], None] | None = None,
-             operating_stretch: tuple[float, float] | None = None) -> Identification:
-    """Fits the law with `ogden` and `prony` terms to all tests jointly."""
+             operating_stretch: tuple[float, float] | None = None,
+             operating_prestretch: float = 3.0) -> Identification:
+    """Fits the law with `ogden` and `prony` terms to all tests jointly.
+    With the actuator's operating stretch range (pure shear at
+    `operating_prestretch`), warns where the fitted law is not stable there
+    or not measured there."""
     max_o, max_p = max_terms()
     if not 1 <= ogden <= max_o:
         raise ValueError(f"--ogden {ogden} is out of range: allowed range is [1, {max_o}]")
@@ -324,4 +344,12 @@ def identify(tests: Sequence[SpecimenTest], ogden: int = 2, prony: int = 2,
         if lo < stable[0] or hi > stable[1]:
             notes.append(f"the actuator's operating stretch {lo:.3g} to {hi:.3g} leaves the range where the fitted "
                          f"Ogden energy is stable ({stable[0]:.3g} to {stable[1]:.3g})")
+        t_lo, t_hi = thickness_stretch_range(tests)
+        a_lo, a_hi = 1.0 / (hi * operating_prestretch), 1.0 / (lo * operating_prestretch)
+        if a_lo < 0.9 * t_lo or a_hi > 1.1 * t_hi:
+            notes.append(f"the actuator's film (pure shear, width prestretch {operating_prestretch:g}, stretch {lo:.3g} "
+                         f"to {hi:.3g}) thins to {a_lo:.3g} to {a_hi:.3g} of its thickness; these tests reach "
+                         f"{t_lo:.3g} to {t_hi:.3g} only, so the law there is an extrapolation: laws that fit these "
+                         "tests equally can differ there many times over (add pure-shear or equibiaxial tests "
+                         "that thin the film as far)")
     return Identification(law, constants, corr, mets, results, stable, notes)
