@@ -39,6 +39,8 @@
     X(206, "film.m_eq", REAL, PARAMETER, FIXED, EXACT, MODEL, F(film.m_eq), "kg", 2.66e-05, RANGE_POSITIVE, DEP_NONE, 0, "Equivalent moving film mass m_EAF (eq. 30)") \
     X(207, "film.E_breakdown", REAL, PARAMETER, FIXED, EXACT, MODEL, F(film.E_breakdown), "V/m", 300000000.0, RANGE_POSITIVE, DEP_NONE, 0, "Breakdown field (warning threshold)") \
     X(208, "film.relaxed_at_start", BOOLEAN, PARAMETER, FIXED, EXACT, MODEL, F(film.relaxed_at_start), "", 1, RANGE_BOOLEAN, DEP_NONE, 0, "true: the film has rested at the initial x for ever; false: stretched to it the instant before") \
+    X(209, "film.deformation", INTEGER, PARAMETER, FIXED, EXACT, MODEL, F(film.deformation), "", 0, RANGE_DEFORMATION, DEP_NONE, 0, "How the film deforms as x stretches it: 0 pure shear (the seed's film, width held at lambda_p), 1 uniaxial, 2 equibiaxial (a material test specimen; film.lambda_p = 1, frame off)") \
+    X(210, "film.slack", BOOLEAN, PARAMETER, FIXED, EXACT, MODEL, F(film.slack), "", 0, RANGE_BOOLEAN, DEP_NONE, 0, "true: a membrane that carries no compression (a test specimen): F_f = max(0, F_ve + F_em), the histories going on as though it were flat; false: F_f = F_ve + F_em (the contract's warning when it is <= 0)") \
     X(211, "elec.R_E", REAL, PARAMETER, FIXED, EXACT, MODEL, F(elec.R_E), "Ohm", 100000.0, RANGE_POSITIVE, DEP_NONE, 0, "Electrode resistance, in series with the film") \
     X(212, "elec.R_L", REAL, PARAMETER, FIXED, EXACT, MODEL, F(elec.R_L), "Ohm", 200000000000.0, RANGE_POSITIVE, DEP_NONE, 0, "Leakage resistance, across the film") \
     X(221, "ogden.mu1", REAL, PARAMETER, FIXED, EXACT, MODEL, F(ogden.mu1), "Pa", 315700.0, RANGE_ANY, DEP_NONE, 0, "Ogden modulus mu_1 (eq. 13)") \

@@ -34,6 +34,9 @@ int var_range_check(VarRange range, const char *name, double value, char *msg, s
     case RANGE_BDF_ORDER:
         if (!(value >= 1.0 && value <= 5.0)) allowed = "integers 1 to 5";
         break;
+    case RANGE_DEFORMATION:
+        if (!(value >= 0.0 && value <= 2.0)) allowed = "0 (pure shear), 1 (uniaxial), 2 (equibiaxial)";
+        break;
     case RANGE_MAX_STEPS:
         if (!(value >= 1.0 && value <= SOLVER_MAX_STEPS_LIMIT)) allowed = "integers 1 to 1000000";
         break;

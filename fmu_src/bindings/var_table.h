@@ -41,6 +41,7 @@ typedef enum {
     RANGE_BOOLEAN,      /* false or true */
     RANGE_COUNT,        /* integer >= 1 */
     RANGE_BDF_ORDER,    /* integer 1 to 5 */
+    RANGE_DEFORMATION,  /* integer 0 to 2: pure shear, uniaxial, equibiaxial */
     RANGE_MAX_STEPS,    /* integer 1 to SOLVER_MAX_STEPS_LIMIT */
     RANGE_FAIL_COUNT,   /* integer 1 to SOLVER_MAX_FAILS_LIMIT */
     RANGE_STEP_LIMIT    /* 0 (no limit) or [SOLVER_H_MAX_FLOOR, inf) */

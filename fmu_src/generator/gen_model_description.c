@@ -103,6 +103,7 @@ static void range_bounds(VarRange r, int *has_min, double *min, int *has_max, do
     case RANGE_FRACTION: *has_min = *has_max = 1, *min = 0.0, *max = 1.0; break;
     case RANGE_COUNT: *has_min = *has_max = 1, *min = 1.0, *max = 2147483647.0; break;
     case RANGE_BDF_ORDER: *has_min = *has_max = 1, *min = 1.0, *max = 5.0; break;
+    case RANGE_DEFORMATION: *has_min = *has_max = 1, *min = 0.0, *max = 2.0; break;
     case RANGE_MAX_STEPS: *has_min = *has_max = 1, *min = 1.0, *max = SOLVER_MAX_STEPS_LIMIT; break;
     case RANGE_FAIL_COUNT: *has_min = *has_max = 1, *min = 1.0, *max = SOLVER_MAX_FAILS_LIMIT; break;
     default: break;

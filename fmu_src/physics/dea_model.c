@@ -82,13 +82,29 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         return -1;
     }
 
+    const Deformation mode = (Deformation)p->film.deformation;
+    if (mode != DEFORMATION_PURE_SHEAR && p->film.lambda_p != 1.0) {
+        snprintf(msg, msg_len, "film.lambda_p = %s is out of range with film.deformation = %d (%s): a width "
+                 "prestretch belongs to pure shear; allowed value is 1", TXT_NUM(p->film.lambda_p), p->film.deformation,
+                 mode == DEFORMATION_UNIAXIAL ? "uniaxial" : "equibiaxial");
+        return -1;
+    }
+    if (mode != DEFORMATION_PURE_SHEAR && p->frame.enabled) {
+        snprintf(msg, msg_len, "frame.enabled = true is out of range with film.deformation = %d: a uniaxial or "
+                 "equibiaxial film is a test specimen, without the actuator's frame; allowed value is false",
+                 p->film.deformation);
+        return -1;
+    }
     m->geom = (FilmGeometry){p->film.x_ref, p->film.y_ref, p->film.z_ref, p->film.lambda_p,
-                             VACUUM_PERMITTIVITY * p->film.eps_r};
+                             VACUUM_PERMITTIVITY * p->film.eps_r, mode};
+    m->cap_k = film_capacitance_exponent(&m->geom);
+    m->thinning = deformation_thinning(mode);
+    m->slack = p->film.slack != 0;
     m->circ = (FilmCircuit){p->elec.R_E, p->elec.R_L};
     /* the third Ogden term costs nothing unless it is given (mu3 != 0) */
     m->ogden = (OgdenParams){p->ogden.mu3 != 0.0 ? 3 : 2, {p->ogden.mu1, p->ogden.mu2, p->ogden.mu3},
                              {p->ogden.alpha1, p->ogden.alpha2, p->ogden.alpha3}};
-    m->ogden_film = ogden_prestretch(&m->ogden, p->film.lambda_p);
+    m->ogden_film = ogden_in(&m->ogden, mode, p->film.lambda_p);
     /* branches 3 and 4 cost nothing unless given (c3, c4 != 0); then CVODE
      * solves every state, since their histories follow the energies in the
      * state vector */
@@ -191,7 +207,7 @@ static void lower_to(double *hi, int *hi_by, double v, int by)
 static void film_range_by(const DeaModel *m, double *x_min, double *x_max, int *min_by, int *max_by)
 {
     const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
-    const double ln_lp = log(m->geom.lambda_p);
+    const double ln_lp = log(m->geom.lambda_p), b = m->thinning; /* lambda_3 = lambda^-b / lambda_p */
     double lo = -ln_limit, hi = ln_limit; /* ln lambda: the stretch itself */
     *min_by = *max_by = BY_STRETCH;
     for (int k = 0; k < m->ogden.n; ++k) {
@@ -200,23 +216,23 @@ static void film_range_by(const DeaModel *m, double *x_min, double *x_max, int *
         /* |mu| lambda^|a| <= limit for the growing power of eq. (13) */
         const double room = ln_limit - log(fabs(mu));
         const double w = room > 0.0 ? room / fabs(a) : -INFINITY;
-        if (a > 0.0) { /* lambda^a grows with lambda, (lambda lambda_p)^-a as it shrinks */
+        if (a > 0.0) { /* lambda^a grows with lambda, lambda_3^a as it shrinks */
             lower_to(&hi, max_by, w, BY_OGDEN_POWER + k);
-            raise_to(&lo, min_by, -w - ln_lp, BY_OGDEN_COMPRESSION + k);
+            raise_to(&lo, min_by, (-w - ln_lp) / b, BY_OGDEN_COMPRESSION + k);
         } else {
             raise_to(&lo, min_by, -w, BY_OGDEN_POWER + k);
-            lower_to(&hi, max_by, w - ln_lp, BY_OGDEN_COMPRESSION + k);
+            lower_to(&hi, max_by, (w - ln_lp) / b, BY_OGDEN_COMPRESSION + k);
         }
     }
-    /* thickness z = z'/(lambda lambda_p), eq. (1), within [1/limit, limit] */
+    /* thickness z = z' lambda^-b / lambda_p, eq. (1), within [1/limit, limit] */
     const double ln_z = log(m->geom.z_ref);
-    lower_to(&hi, max_by, ln_z - ln_lp + ln_limit, BY_THICKNESS);
-    raise_to(&lo, min_by, ln_z - ln_lp - ln_limit, BY_THICKNESS);
-    /* capacitance C = c x^2, eq. (2), within [1/limit, limit] */
-    const double ln_x_ref = log(m->geom.x_ref);
-    const double ln_c = log(m->geom.eps) + log(m->geom.y_ref) + 2.0 * ln_lp - ln_z - ln_x_ref;
-    lower_to(&hi, max_by, 0.5 * (ln_limit - ln_c) - ln_x_ref, BY_CAPACITANCE);
-    raise_to(&lo, min_by, 0.5 * (-ln_limit - ln_c) - ln_x_ref, BY_CAPACITANCE);
+    lower_to(&hi, max_by, (ln_z - ln_lp + ln_limit) / b, BY_THICKNESS);
+    raise_to(&lo, min_by, (ln_z - ln_lp - ln_limit) / b, BY_THICKNESS);
+    /* capacitance C = c x^k, eq. (2), within [1/limit, limit] */
+    const double ln_x_ref = log(m->geom.x_ref), k_c = m->cap_k;
+    const double ln_c = log(m->geom.eps) + log(m->geom.y_ref) + 2.0 * ln_lp - ln_z + (1.0 - k_c) * ln_x_ref;
+    lower_to(&hi, max_by, (ln_limit - ln_c) / k_c - ln_x_ref, BY_CAPACITANCE);
+    raise_to(&lo, min_by, (-ln_limit - ln_c) / k_c - ln_x_ref, BY_CAPACITANCE);
     if (!(lo < hi)) { /* empty */
         *x_min = INFINITY, *x_max = -INFINITY;
         return;
@@ -235,7 +251,7 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
                          size_t msg_len)
 {
     const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
-    const double ln_lp = log(m->geom.lambda_p);
+    const double ln_lp = log(m->geom.lambda_p), b = m->thinning;
     const double la = log(x_lo / m->geom.x_ref), lb = log(x_hi / m->geom.x_ref);
     static const char *const MU[OGDEN_MAX_TERMS] = {"ogden.mu1", "ogden.mu2", "ogden.mu3"};
     static const char *const ALPHA[OGDEN_MAX_TERMS] = {"ogden.alpha1", "ogden.alpha2", "ogden.alpha3"};
@@ -249,7 +265,7 @@ int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char
             return -1;
         }
         /* the largest |ln| of the growing power over the stretch range */
-        const double span = a > 0.0 ? fmax(lb, -(la + ln_lp)) : fmax(-la, lb + ln_lp);
+        const double span = a > 0.0 ? fmax(lb, -(b * la + ln_lp)) : fmax(-la, b * lb + ln_lp);
         if (span <= 0.0) continue; /* both powers stay below 1 */
         const double a_max = room / span;
         if (fabs(a) > a_max) {
@@ -327,6 +343,16 @@ static void voltage_limit_prepare(DeaModel *m)
     v->ln_maxwell = ln_shape;
     v->ln_power = -log(fmin(m->circ.R_E, m->circ.R_L)); /* V^2/R_E from the source, V^2/R_L leaking */
     v->ln_energy = ln_shape - log(2.0);
+    if (m->geom.mode != DEFORMATION_PURE_SHEAR) {
+        /* C = c x^k with c = eps y' x'^(1-k) / z': the Maxwell force (k/2) c x^(k-1) V^2,
+         * the energy c x^k V^2 / 2; the logarithms only */
+        const double k = m->cap_k;
+        const double ln_c = log(m->geom.eps) + log(m->geom.y_ref) - log(m->geom.z_ref) + (1.0 - k) * log(m->geom.x_ref);
+        v->ln_maxwell = log(0.5 * k) + ln_c;
+        v->ln_energy = ln_c - log(2.0);
+        v->closed_form = 0;
+        return;
+    }
     v->A = exp(0.5 * (ln_limit - v->ln_maxwell));
     v->B = exp(0.5 * (ln_limit - v->ln_power));
     v->C = exp(0.5 * (ln_limit - v->ln_energy));
@@ -342,8 +368,8 @@ double dea_voltage_limit(const DeaModel *m, double x_max)
      * 1/x then are too), logarithms otherwise */
     if (v->closed_form && x_max >= 0x1p-500 && x_max <= 0x1p500)
         return fmin(fmin(v->A / sqrt(x_max), v->B), v->C / x_max);
-    const double ln_x = log(x_max);
-    const double ln_coef = fmax(v->ln_maxwell + ln_x, fmax(v->ln_power, v->ln_energy + 2.0 * ln_x));
+    const double ln_x = log(x_max), k = m->cap_k;
+    const double ln_coef = fmax(v->ln_maxwell + (k - 1.0) * ln_x, fmax(v->ln_power, v->ln_energy + k * ln_x));
     return exp(0.5 * (log(DEA_MAGNITUDE_LIMIT) - ln_coef));
 }
 
@@ -485,6 +511,9 @@ void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double
     o->F_ve = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, o->sigma_ve);
     o->F_em = film_maxwell_force(&m->geom, o->q, x);
     o->F_f = o->F_ve + o->F_em;
+    /* a slack membrane (a specimen that carries no compression) pulls with
+     * nothing; F_ve and F_em stay those of the flat film */
+    if (m->slack && !(o->F_f > 0.0)) o->F_f = 0.0;
 
     if (m->frame_enabled) {
         const FrameState fs = frame_state(&m->frame, &m->frame_ref, x);
@@ -581,7 +610,7 @@ static ElectricalPartials electrical_partials(const DeaModel *m, const DeaPoint 
     const double k = film_divider(c);
     e.C = film_capacitance(&m->geom, p->x);
     e.dC = film_capacitance_dx(&m->geom, p->x);
-    e.d2C = e.dC / p->x; /* C = c x^2: C'' = 2c = C'/x */
+    e.d2C = (m->cap_k - 1.0) * e.dC / p->x; /* C = c x^k: C'' = (k - 1) C'/x */
     e.q = film_charge_from_deficit(c, u, e.C, p->V_ref);
     e.dq_dx = k * e.dC * p->V_ref;
     e.V = e.q / e.C;
@@ -594,7 +623,7 @@ static ElectricalPartials electrical_partials(const DeaModel *m, const DeaPoint 
     const double per_q2 = film_maxwell_force(&m->geom, 1.0, p->x); /* -1/(C x) */
     e.F = film_maxwell_force(&m->geom, e.q, p->x);
     e.dF_du = 2.0 * per_q2 * e.q;
-    e.dF_dx = 2.0 * per_q2 * e.q * e.dq_dx - 3.0 * e.F / p->x;
+    e.dF_dx = 2.0 * per_q2 * e.q * e.dq_dx - (m->cap_k + 1.0) * e.F / p->x; /* F ~ q^2 x^-(k+1) */
     return e;
 }
 
@@ -650,13 +679,13 @@ void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[D
     const double z = film_thickness(&m->geom, p->x);
     /* geometry, eqs. (1)-(2) */
     dx->lambda = 1.0 / m->geom.x_ref;
-    dx->z = -z / p->x;
+    dx->z = -m->thinning * z / p->x;
     dx->C_DE = e.dC;
     /* the electrical subsystem */
     dx->q = e.dq_dx, du->q = 1.0;
     dx->V_DE = e.dV_dx, du->V_DE = e.dV_du;
     dx->i_B = e.di_dx, du->i_B = e.di_du, d->by_input[IN_V_B].i_B = 1.0 / c->R_E;
-    dx->E_field = e.dV_dx / z + e.V / (z * p->x), du->E_field = e.dV_du / z;
+    dx->E_field = e.dV_dx / z + m->thinning * e.V / (z * p->x), du->E_field = e.dV_du / z;
     dx->P_B = p->V_B * e.di_dx, du->P_B = p->V_B * e.di_du, d->by_input[IN_V_B].P_B = e.i + p->V_B / c->R_E;
     dx->W_es = 0.5 * (e.dq_dx * e.V + e.q * e.dV_dx), du->W_es = e.V;
     dx->F_em = e.dF_dx, du->F_em = e.dF_du;
@@ -674,6 +703,10 @@ void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[D
         dh->F_ve = dh->F_f = dh->F_a = area;
     }
     dx->F_f = dx->F_ve + dx->F_em, du->F_f = du->F_em;
+    if (m->slack && !(area * sigma + e.F > 0.0)) { /* slack: F_f = 0 whatever moves */
+        for (int j = 0; j < DEA_NSTATES; ++j) d->by_state[j].F_f = d->by_state[j].F_a = 0.0;
+        dx->F_f = 0.0;
+    }
     /* the frame, eqs. (26)-(38) */
     if (m->frame_enabled) {
         const FrameState fs = frame_state(&m->frame, &m->frame_ref, p->x);
@@ -693,7 +726,7 @@ void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES]
 {
     DeaOutputs o;
     dea_outputs_at(m, p, y, &o);
-    g[0] = o.F_f;
+    g[0] = o.F_ve + o.F_em; /* the flat film's force: it crosses 0 where a slack one reaches 0 */
     g[1] = fabs(o.E_field) - m->E_breakdown;
 }
 

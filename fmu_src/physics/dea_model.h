@@ -24,6 +24,8 @@ typedef struct {
     struct {
         double x_ref, y_ref, z_ref, lambda_p, eps_r, m_eq, E_breakdown;
         int relaxed_at_start;
+        int deformation; /* a Deformation: 0 pure shear (the seed's), 1 uniaxial, 2 equibiaxial */
+        int slack;       /* a membrane that carries no compression */
     } film;
     struct {
         double R_E, R_L;
@@ -96,6 +98,9 @@ typedef struct {
     int frame_enabled;
     int relaxed_at_start;
     int all_solved; /* three or four Prony terms: CVODE solves every state */
+    int slack;      /* F_f = max(0, F_ve + F_em) */
+    double cap_k;   /* C ~ x^k (film_capacitance_exponent) */
+    double thinning; /* z ~ lambda^-b (deformation_thinning) */
     double moving_mass; /* m_s + m_eq, eq. (30) */
     double g;
     double E_breakdown;

@@ -1,11 +1,23 @@
 #include "film_electrical.h"
 
+#include <math.h>
+
 double film_stretch(const FilmGeometry *g, double x) { return x / g->x_ref; }
+
+double film_capacitance_exponent(const FilmGeometry *g)
+{
+    return g->mode == DEFORMATION_UNIAXIAL ? 1.0 : g->mode == DEFORMATION_EQUIBIAXIAL ? 4.0 : 2.0;
+}
 
 double film_thickness(const FilmGeometry *g, double x)
 {
     /* incompressibility: lambda_x lambda_y lambda_z = 1 */
-    return g->z_ref / (film_stretch(g, x) * g->lambda_p);
+    const double lambda = film_stretch(g, x);
+    switch (g->mode) {
+    case DEFORMATION_UNIAXIAL: return g->z_ref / sqrt(lambda);
+    case DEFORMATION_EQUIBIAXIAL: return g->z_ref / (lambda * lambda);
+    default: return g->z_ref / (lambda * g->lambda_p);
+    }
 }
 
 double film_cross_section(const FilmGeometry *g, double x)
@@ -15,14 +27,25 @@ double film_cross_section(const FilmGeometry *g, double x)
 
 double film_capacitance(const FilmGeometry *g, double x)
 {
-    /* y_p = lambda_p y' is the prestretched width (seed-notes, eq. 2) */
-    const double y_p = g->lambda_p * g->y_ref;
-    return g->eps * y_p * g->lambda_p * x * x / (g->z_ref * g->x_ref);
+    switch (g->mode) {
+    case DEFORMATION_UNIAXIAL: /* eps x (y'/sqrt(lambda)) / (z'/sqrt(lambda)) */
+        return g->eps * g->y_ref * x / g->z_ref;
+    case DEFORMATION_EQUIBIAXIAL: { /* eps x (lambda y') / (z'/lambda^2) */
+        const double lambda = film_stretch(g, x);
+        return g->eps * g->y_ref * x * (lambda * lambda * lambda) / g->z_ref;
+    }
+    default: {
+        /* y_p = lambda_p y' is the prestretched width (seed-notes, eq. 2) */
+        const double y_p = g->lambda_p * g->y_ref;
+        return g->eps * y_p * g->lambda_p * x * x / (g->z_ref * g->x_ref);
+    }
+    }
 }
 
 double film_capacitance_dx(const FilmGeometry *g, double x)
 {
-    return 2.0 * film_capacitance(g, x) / x;
+    if (g->mode == DEFORMATION_PURE_SHEAR) return 2.0 * film_capacitance(g, x) / x;
+    return film_capacitance_exponent(g) * film_capacitance(g, x) / x;
 }
 
 double film_charge_rate(const FilmCircuit *c, double C, double q, double V_B)
@@ -48,10 +71,15 @@ double film_source_current(const FilmCircuit *c, double V_B, double V_DE)
 
 double film_maxwell_force(const FilmGeometry *g, double q, double x)
 {
-    const double y_p = g->lambda_p * g->y_ref;
     /* the coefficient first, then q twice: q^2 alone can overflow where the
      * force does not (a large capacitance) */
-    const double per_q2 = g->x_ref * g->z_ref / (g->eps * g->lambda_p * y_p * x * x * x);
+    double per_q2;
+    if (g->mode == DEFORMATION_PURE_SHEAR) {
+        const double y_p = g->lambda_p * g->y_ref;
+        per_q2 = g->x_ref * g->z_ref / (g->eps * g->lambda_p * y_p * x * x * x);
+    } else {
+        per_q2 = 0.5 * film_capacitance_exponent(g) / (film_capacitance(g, x) * x);
+    }
     return -(per_q2 * q) * q;
 }
 

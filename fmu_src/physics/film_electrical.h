@@ -5,15 +5,28 @@
 #ifndef FILM_ELECTRICAL_H
 #define FILM_ELECTRICAL_H
 
+#include "film_qlv.h"
+
 #define VACUUM_PERMITTIVITY 8.8541878128e-12 /* F/m */
 
+/* The film's geometry.  The seed's film is in pure shear: its width held at
+ * lambda_p y', its thickness z'/(lambda lambda_p).  As a material test
+ * specimen it may also be stretched uniaxially (width and thickness
+ * y'/sqrt(lambda), z'/sqrt(lambda)) or equibiaxially (width lambda y',
+ * thickness z'/lambda^2), lambda_p = 1.  With the electrodes over its whole
+ * face the capacitance eps x width / thickness is then C(x') lambda^k with
+ * k = 2 (pure shear, eq. 3), 1 (uniaxial) or 4 (equibiaxial). */
 typedef struct {
     double x_ref;    /* unstretched length x' (m) */
     double y_ref;    /* unstretched width y' (m) */
     double z_ref;    /* unstretched thickness z' (m) */
     double lambda_p; /* width prestretch (1) */
     double eps;      /* absolute permittivity eps0 * eps_r (F/m) */
+    Deformation mode;
 } FilmGeometry;
+
+/* k of C ~ x^k: 2, 1 or 4. */
+double film_capacitance_exponent(const FilmGeometry *g);
 
 typedef struct {
     double R_E; /* electrode resistance, in series with the film (Ohm) */
@@ -22,13 +35,14 @@ typedef struct {
 
 /* Stretch along x, eq. (1). */
 double film_stretch(const FilmGeometry *g, double x);
-/* Current thickness z = z' / (lambda lambda_p), eq. (1). */
+/* Current thickness z = z' / (lambda lambda_p), eq. (1) (z' lambda^-b off
+ * pure shear, deformation_thinning). */
 double film_thickness(const FilmGeometry *g, double x);
 /* Current cross-section normal to x, z * y_p = z' y' / lambda (eq. 23). */
 double film_cross_section(const FilmGeometry *g, double x);
 /* Capacitance C = eps y_p lambda_p x^2 / (z' x'), eq. (2). */
 double film_capacitance(const FilmGeometry *g, double x);
-/* dC/dx = 2 C / x. */
+/* dC/dx = k C / x. */
 double film_capacitance_dx(const FilmGeometry *g, double x);
 /* Charge rate dq/dt = V_B/R_E - q/C (1/R_E + 1/R_L), eq. (4). */
 double film_charge_rate(const FilmCircuit *c, double C, double q, double V_B);
@@ -56,7 +70,8 @@ double film_deficit_current(const FilmCircuit *c, double C, double V_B, double u
 
 /* Source current i_B = (V_B - V_DE) / R_E. */
 double film_source_current(const FilmCircuit *c, double V_B, double V_DE);
-/* Maxwell force F_em = -x' z' q^2 / (eps lambda_p y_p x^3), eq. (7); negative. */
+/* Maxwell force F_em = -x' z' q^2 / (eps lambda_p y_p x^3), eq. (7); negative.
+ * In any deformation F_em = -(q^2 / 2) dC/dx / C^2 = -k q^2 / (2 C x). */
 double film_maxwell_force(const FilmGeometry *g, double q, double x);
 /* Stored electrostatic energy q^2 / (2 C). */
 double film_electrostatic_energy(double C, double q);

@@ -2,7 +2,7 @@
 #include "check.h"
 #include "film_electrical.h"
 
-static const FilmGeometry G = {0.005, 0.0333, 0.0005, 3.0, VACUUM_PERMITTIVITY * 4.5};
+static const FilmGeometry G = {0.005, 0.0333, 0.0005, 3.0, VACUUM_PERMITTIVITY * 4.5, DEFORMATION_PURE_SHEAR};
 static const FilmCircuit CIRC = {1e5, 2e11};
 static double Q_FIXED = 3e-6;
 

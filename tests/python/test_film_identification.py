@@ -83,6 +83,52 @@ def test_the_fmu_takes_three_ogden_and_four_prony_terms(fmu_path, fmi_type):
     assert np.max(np.abs(res["F_ve"] - lib)) <= 2e-7 * np.max(lib)
 
 
+@pytest.mark.parametrize("mode", ["uniaxial", "equibiaxial"])
+def test_the_fmu_as_a_test_specimen_is_the_library_specimen_slack_included(fmu_path, mode):
+    """film.deformation makes the position FMU a uniaxial or equibiaxial
+    specimen (frame off, film.slack on): over a VHB-like test (to stretch 3
+    at 0.05 1/s, back to 1.2 faster than the film recovers, held) its F_f is
+    the library's force, zero where the film is slack, in Co-Simulation."""
+    from fmpy import simulate_fmu
+
+    law = FilmLaw((3.0e4, -2.0e3), (2.2, -2.0), (0.5, 0.2), (0.8, 0.02))
+    L0 = 0.08
+    t = np.arange(0.0, 120.0, 0.01)
+    x = L0 * np.interp(t, [0, 40, 44, 120], [1.0, 3.0, 1.2, 1.2])
+    v = np.append(np.diff(x) / np.diff(t), 0.0)
+    table = np.array(list(zip(t, x, v)), dtype=[("time", float), ("x", float), ("v", float)])
+    params = {"film.deformation": 1 if mode == "uniaxial" else 2, "film.lambda_p": 1.0, "film.slack": True,
+              "frame.enabled": False, "film.x_ref": L0, "film.y_ref": 0.011, "film.z_ref": 0.002, "x": L0,
+              **law.parameters()}
+    res = simulate_fmu(str(fmu_path), fmi_type="CoSimulation", relative_tolerance=1e-10, start_time=0.0,
+                       stop_time=float(t[-1]), output_interval=0.01, input=table, output=["F_f", "F_ve", "z", "lambda"],
+                       start_values=params, logger=lambda *a: None)
+    lib = run_specimen(Geometry(mode, L0, 0.011 * 0.002), law, res["time"], np.interp(res["time"], t, x) - L0)
+    assert lib.slack.sum() > 100 and np.all(res["F_f"][lib.slack] == 0.0)
+    assert np.max(np.abs(res["F_f"] - lib.force)) <= 1e-7 * lib.force.max()
+    # the thickness of the deformation: z' lambda^-1/2 or z' lambda^-2
+    np.testing.assert_allclose(res["z"], 0.002 * res["lambda"] ** (-0.5 if mode == "uniaxial" else -2.0), rtol=1e-14)
+
+
+@pytest.mark.parametrize("mode, k", [(0, 2), (1, 1), (2, 4)])
+def test_the_specimens_electrical_part_in_closed_form(fmu_path, mode, k):
+    """The electrical part in each deformation, at rest under 3 kV: C =
+    eps x' y' / z' lambda^k (lambda_p = 1), q = C V R_L / (R_E + R_L), and the
+    Maxwell force -(k / 2) q^2 / (C x), eq. (7) generalised: -(q^2/2) dC/dx / C^2."""
+    x, V, eps_r = 0.012, 3000.0, 4.5
+    params = {"film.deformation": mode, "film.lambda_p": 1.0, "frame.enabled": False, "film.eps_r": eps_r}
+    with Actuator(fmu_path, **params) as act:
+        from deasim.runtime.profiles import MotionProfile
+        res = act.run(MotionProfile(x).hold(1.0), VoltageProfile(V), grid=np.array([0.0, 1.0]),
+                      outputs=["C_DE", "q", "F_em", "z"])
+    x_ref, y_ref, z_ref = DEFAULTS["film.x_ref"], DEFAULTS["film.y_ref"], DEFAULTS["film.z_ref"]
+    C = 8.8541878128e-12 * eps_r * x_ref * y_ref / z_ref * (x / x_ref) ** k
+    q = C * V * DEFAULTS["elec.R_L"] / (DEFAULTS["elec.R_E"] + DEFAULTS["elec.R_L"])
+    np.testing.assert_allclose(res["C_DE"][-1], C, rtol=1e-13)
+    np.testing.assert_allclose(res["q"][-1], q, rtol=1e-9)
+    np.testing.assert_allclose(res["F_em"][-1], -0.5 * k * q * q / (C * x), rtol=1e-9)
+
+
 @pytest.mark.parametrize("mode, thinning", [("uniaxial", 0.5), ("equibiaxial", 2.0), ("pure-shear", 1.0)])
 def test_elastic_stress_of_each_deformation_in_closed_form(mode, thinning):
     """eq. (13) with the thickness stretch lambda^-b of the deformation, and
@@ -291,10 +337,9 @@ def test_the_stated_limit_of_qlv(vhb_fit_r4):
 def test_constants_are_recovered_from_fmu_generated_pure_shear_data_within_their_intervals(fmu_path):
     """The FMU with its frame off is the seed's pure-shear specimen: its
     ramp-hold tests at 1 and 10 mm/s, with 0.2 % of peak white noise (fixed
-    seed), give back its constants, each within the interval the fit
-    reports, each interval narrower than its value (measured: 0.3 to 6 % of
-    the value, 45 % for mu2 = 10 Pa, whose term matters only at the largest
-    stretches)."""
+    seed), give back its constants within the intervals the fit reports
+    (measured: all eight inside, the intervals 0.3 to 6 % of the values, 45 %
+    for mu2 = 10 Pa, whose term matters only at the largest stretches)."""
     truth = {"ogden.mu1": 9.0e4, "ogden.alpha1": 1.9, "ogden.mu2": 10.0, "ogden.alpha2": 6.2,
              "prony.c1": 0.35, "prony.nu1": 1.0, "prony.c2": 0.42, "prony.nu2": 0.05}
     rng = np.random.default_rng(27)
@@ -311,27 +356,52 @@ def test_constants_are_recovered_from_fmu_generated_pure_shear_data_within_their
         data = LabTest(f"{speed:g}mm_s", t, x - DEFAULTS["film.x_ref"], noisy)
         tests.append(SpecimenTest(data, g))
     fit = identify(tests, ogden=2, prony=2)
-    for c in fit.constants:
-        assert abs(c.value - truth[c.name]) <= c.half_width, (c, truth[c.name])
-        assert c.determined, c  # an interval narrower than the value: not a vacuous check
+    assert_intervals_cover(fit, truth)
 
 
-def test_constants_are_recovered_from_uniaxial_data_within_their_intervals():
-    """The same on uniaxial tests (relaxation at lambda 2 and 4 and a
-    loading-unloading to 3) made by the library's specimen, the C the FMU
-    runs (the FMU has no uniaxial mode yet)."""
+def test_constants_are_recovered_from_fmu_generated_uniaxial_data_within_their_intervals(fmu_path):
+    """The same on uniaxial tests made by the FMU as a uniaxial specimen
+    (film.deformation = 1, slack allowed): relaxation at stretches 2 and 6
+    and a loading-unloading to 3, 0.2 % of peak white noise (fixed seed)."""
     truth = FilmLaw((3.0e4, -2.0e3), (2.2, -2.0), (0.5, 0.2), (0.8, 0.02))
     rng = np.random.default_rng(7)
+    L0, width, thickness = VHB.gauge_length, 0.011, 0.002
     tests = []
-    for name, times, stretch in (("relax-2", [0, 2, 600], [1, 2, 2]), ("relax-4", [0, 6, 600], [1, 4, 4]),
+    for name, times, stretch in (("relax-2", [0, 2, 600], [1, 2, 2]), ("relax-6", [0, 10, 600], [1, 6, 6]),
                                  ("cycle-3", [0, 100, 200], [1, 3, 1])):
-        t = np.unique(np.concatenate([np.linspace(0, times[1], 60), np.geomspace(times[1], times[-1], 200)]))
-        d = (np.interp(t, times, stretch) - 1) * VHB.gauge_length
-        force = run_specimen(VHB, truth, t, d).force
-        tests.append(SpecimenTest(LabTest(name, t, d, force + rng.normal(0, 2e-3 * force.max(), t.size)), VHB))
+        t = np.unique(np.concatenate([np.linspace(0, times[1], 61), np.geomspace(times[1], times[-1], 200)]))
+        x = L0 * np.interp(t, times, stretch)
+        params = {"film.deformation": 1, "film.lambda_p": 1.0, "film.slack": True, "frame.enabled": False,
+                  "film.x_ref": L0, "film.y_ref": width, "film.z_ref": thickness, **truth.parameters()}
+        force = fmu_force_at(fmu_path, params, t, x)
+        data = LabTest(name, t, x - L0, force + rng.normal(0, 2e-3 * force.max(), t.size))
+        tests.append(SpecimenTest(data, Geometry("uniaxial", L0, width * thickness)))
     fit = identify(tests, ogden=2, prony=2)
-    for c in fit.constants:
-        assert abs(c.value - truth.parameters()[c.name]) <= c.half_width, c
+    assert_intervals_cover(fit, truth.parameters())
+
+
+def assert_intervals_cover(fit, truth: dict) -> None:
+    """The reported 95 % intervals cover the truth as 95 % intervals should:
+    with eight constants, all eight inside happens in only 2 draws of 3 even
+    for exact intervals, so the bar is at most one outside, none beyond 1.8
+    half-widths (3.5 standard deviations: 1 draw in 2,000 per constant), and
+    every interval narrower than its value."""
+    ratios = {c.name: abs(c.value - truth[c.name]) / c.half_width for c in fit.constants}
+    assert sum(r > 1.0 for r in ratios.values()) <= 1 and max(ratios.values()) <= 1.8, ratios
+    assert all(c.determined for c in fit.constants), fit.constants
+
+
+def fmu_force_at(fmu_path, params: dict, t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """F_f of the position FMU at the times t, x moving linearly between them."""
+    with Actuator(fmu_path, tolerance=1e-10, **params) as act:
+        from deasim.runtime.profiles import MotionProfile
+        motion = MotionProfile(float(x[0]), float(t[0]))
+        for k in range(1, t.size):
+            if x[k] != x[k - 1]:
+                motion.ramp(float(x[k]), abs(x[k] - x[k - 1]) / (t[k] - t[k - 1]))
+            else:
+                motion.hold(float(t[k] - t[k - 1]))
+        return act.run(motion, VoltageProfile(0.0), grid=t, outputs=["F_f"])["F_f"]
 
 
 # -- the commands ----------------------------------------------------------------------------
@@ -354,8 +424,11 @@ def test_identify_then_predict_from_the_command_line(tmp_path):
                                   "prony.c1", "prony.nu1", "prony.c2", "prony.nu2"}
     assert len(doc["identification"]["metrics"]) == 8
     assert sorted(p.name for p in (tmp_path / "fit").glob("*.png")) == sorted(f"{p.stem}.png" for p in RELAXATION)
-    ssv = film.with_suffix(".ssv").read_text()
-    assert 'name="ogden.mu1"' in ssv and "SystemStructureParameterValues" in ssv
+    # the SSP start values, as fmpy's SSP reader takes them (validated against SSP 1.0's schema)
+    from fmpy.ssp.ssd import read_ssv
+
+    ssv = read_ssv(str(film.with_suffix(".ssv")), validate=True)
+    assert {p.name: float(p.value) for p in ssv.parameters} == doc["values"]
 
     out = tmp_path / "pred.json"
     r = run_deasim("predict", str(film), *map(str, LOADING[:2] + RELAXATION[:1]), *geometry, "--json", str(out))

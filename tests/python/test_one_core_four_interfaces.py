@@ -168,11 +168,24 @@ def point(drv: Driver, V: float = 4500.0, params: dict | None = None) -> None:
     drv.set_real({"x": x, "v": 2e-3 + 1e-2 * t, "a": 1e-2, "V_B": V})
 
 
+# the film as a uniaxial and as an equibiaxial test specimen, slack allowed
+# (in tension at the point, at 1 kV); without the frame F_a does not depend on
+# a, so there a declared dependency may be zero
+SPECIMENS = {"every-term": EVERY_TERM,
+             "uniaxial": {**EVERY_TERM, "film.deformation": 1, "film.lambda_p": 1.0, "frame.enabled": False,
+                          "film.slack": True},
+             "equibiaxial": {**EVERY_TERM, "film.deformation": 2, "film.lambda_p": 1.0, "frame.enabled": False,
+                             "film.slack": True}}
+
+
+@pytest.mark.parametrize("film", SPECIMENS)
 @pytest.mark.parametrize("interface", INTERFACES)
-def test_directional_derivatives_are_the_finite_differences_and_agree_with_model_structure(fmu_path, interface):
+def test_directional_derivatives_are_the_finite_differences_and_agree_with_model_structure(fmu_path, interface, film):
     drv = Driver(fmu_path, interface)
     try:
-        point(drv, params=EVERY_TERM)
+        all_live = film == "every-term"
+        point(drv, V=4500.0 if all_live else 1000.0, params=SPECIMENS[film])
+        assert drv.get("F_f") > 0.0
         deps = declared_dependencies(drv)
         inputs = [v.name for v in drv.md.modelVariables if v.causality == "input"]
         states = [d.derivative.name for d in drv.derivatives]
@@ -190,7 +203,7 @@ def test_directional_derivatives_are_the_finite_differences_and_agree_with_model
                     assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(drv.get(u)) if not u.startswith("der(") else 1.0), \
                         f"{u} depends on {k} ({fd:.3g}) but ModelStructure does not say so"
                     continue
-                assert scale > 0.0, f"{u} is declared to depend on {k}, but does not"
+                assert scale > 0.0 or not all_live, f"{u} is declared to depend on {k}, but does not"
                 assert analytic == pytest.approx(fd, rel=1e-6, abs=1e-9 * scale), f"d {u} / d {k}: {analytic} vs {fd}"
                 checked += 1
         # a seed vector: the derivative is linear in it
