@@ -57,7 +57,7 @@ static int check_law(const FilmLaw *law, char *msg, size_t msg_len)
             snprintf(msg, msg_len, "prony.c%d = %s is out of range: allowed range is [0, 1]", i + 1, TXT_NUM(p->c[i]));
             return -1;
         }
-        char name[16];
+        char name[24];
         snprintf(name, sizeof name, "prony.nu%d", i + 1);
         if (check_positive(name, p->nu[i], "1/s", msg, msg_len) != 0) return -1;
         c_sum += p->c[i];
