@@ -193,7 +193,7 @@ test)
     say "== C unit tests under AddressSanitizer + UBSan (ctest)"
     (cd build-asan && ctest --output-on-failure)
     say "== FMU and harness tests (pytest, $(nproc) workers)"
-    "$PY" -m pytest -q -n "$(nproc)" -p no:cacheprovider --durations=15 tests/python
+    "$PY" -m pytest -q -n "$(nproc)" --dist loadgroup -p no:cacheprovider --durations=15 tests/python
     say "== FMI tests against the FMU built with AddressSanitizer + UBSan (pytest)"
     # the sanitizer runtime must come first in a Python process; CPython's own
     # allocations are not ours to leak-check (the C stress test does that)

@@ -32,7 +32,8 @@ static int law_from(int n_ogden, const double *mu, const double *alpha, int n_pr
     return 0;
 }
 
-int deafilm_specimen_run(int mode, double gauge_length, double area, double lambda_p, int n_ogden, const double *mu,
+int deafilm_specimen_run(int mode, double gauge_length, double area, double lambda_p, double stretch_step,
+                         int n_ogden, const double *mu,
                          const double *alpha, int n_prony, const double *c, const double *nu, size_t n,
                          const double *t, const double *d, double *force, double *nominal_stress,
                          unsigned char *slack, char *msg, size_t msg_len)
@@ -41,7 +42,8 @@ int deafilm_specimen_run(int mode, double gauge_length, double area, double lamb
     if (law_from(n_ogden, mu, alpha, n_prony, c, nu, &law, msg, msg_len) != 0) return -1;
     const SpecimenGeometry g = {(Deformation)mode, gauge_length, area, lambda_p};
     const SpecimenOutputs out = {force, nominal_stress, NULL, slack};
-    return specimen_run(&g, &law, n, t, d, &out, msg, msg_len);
+    return specimen_run_with_step(&g, &law, stretch_step > 0.0 ? stretch_step : SPECIMEN_STRETCH_STEP, n, t, d, &out,
+                                  msg, msg_len);
 }
 
 int deafilm_elastic(int mode, double lambda_p, int n_ogden, const double *mu, const double *alpha, size_t n,

@@ -15,7 +15,7 @@
 #endif
 
 /* Raised when a signature changes; the harness refuses another version. */
-#define DEAFILM_ABI_VERSION 1
+#define DEAFILM_ABI_VERSION 2
 
 DEAFILM_API int deafilm_abi_version(void);
 /* The largest term counts the law takes. */
@@ -23,9 +23,11 @@ DEAFILM_API int deafilm_max_ogden_terms(void);
 DEAFILM_API int deafilm_max_prony_terms(void);
 
 /* A specimen run (film_specimen.h): mode 0 pure shear, 1 uniaxial, 2
- * equibiaxial; SI units; force, nominal_stress and slack may be NULL.
+ * equibiaxial; SI units; stretch_step the largest substep of the stretch
+ * (0: SPECIMEN_STRETCH_STEP); force, nominal_stress and slack may be NULL.
  * Returns 0, or -1 with the reason in msg. */
-DEAFILM_API int deafilm_specimen_run(int mode, double gauge_length, double area, double lambda_p, int n_ogden,
+DEAFILM_API int deafilm_specimen_run(int mode, double gauge_length, double area, double lambda_p, double stretch_step,
+                                     int n_ogden,
                                      const double *mu, const double *alpha, int n_prony, const double *c,
                                      const double *nu, size_t n, const double *t, const double *d, double *force,
                                      double *nominal_stress, unsigned char *slack, char *msg, size_t msg_len);

@@ -179,17 +179,24 @@ double qlv_stress(const PronyParams *p, double sigma_e, const double *h)
     return s;
 }
 
-void qlv_history_advance(const PronyParams *p, double sigma_from, double sigma_to, double dt, double *h)
+void qlv_history_advance_with(const PronyParams *p, const double *decay, double sigma_from, double sigma_to,
+                              double dt, double *h)
 {
     /* sigma_e = s0 + s' tau: the particular solution h_p = -c (sigma_e - s'/nu),
      * and h - h_p decays as exp(-nu tau) */
     const double slope = dt > 0.0 ? (sigma_to - sigma_from) / dt : 0.0;
     for (int i = 0; i < p->n; ++i) {
-        const double nu = p->nu[i], c = p->c[i];
-        const double decay = exp(-nu * dt);
-        const double lag = c * slope / nu; /* h_p = -c sigma_e + lag */
-        h[i] = decay * (h[i] + c * sigma_from - lag) - c * sigma_to + lag;
+        const double c = p->c[i];
+        const double lag = c * slope / p->nu[i]; /* h_p = -c sigma_e + lag */
+        h[i] = decay[i] * (h[i] + c * sigma_from - lag) - c * sigma_to + lag;
     }
+}
+
+void qlv_history_advance(const PronyParams *p, double sigma_from, double sigma_to, double dt, double *h)
+{
+    double decay[PRONY_MAX_TERMS];
+    for (int i = 0; i < p->n; ++i) decay[i] = exp(-p->nu[i] * dt);
+    qlv_history_advance_with(p, decay, sigma_from, sigma_to, dt, h);
 }
 
 double qlv_force(double z_ref, double y_ref, double lambda, double sigma)

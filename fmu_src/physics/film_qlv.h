@@ -93,6 +93,10 @@ double qlv_stress(const PronyParams *p, double sigma_e, const double *h);
  * sampled densely this is the recursive form of the hereditary integral
  * (eq. 19) that material-test fits use. */
 void qlv_history_advance(const PronyParams *p, double sigma_from, double sigma_to, double dt, double *h);
+/* The same with the decays exp(-nu_i dt) given (one interval cut into equal
+ * substeps shares them). */
+void qlv_history_advance_with(const PronyParams *p, const double *decay, double sigma_from, double sigma_to,
+                              double dt, double *h);
 /* Force from stress with the current cross-section z' y' / lambda, eq. (23). */
 double qlv_force(double z_ref, double y_ref, double lambda, double sigma);
 

@@ -6,11 +6,12 @@
 #include "text.h"
 
 /* The largest change of stretch over which sigma_e is taken as linear in
- * time (qlv_history_advance): an interval that moves the stretch further is
- * cut into substeps.  The error of the hereditary integral is of the order
- * of the curvature of sigma_e(lambda) times the substep squared: 1e-3 in
- * stretch keeps it below 1e-6 of the stress for the films of parameters.md. */
-#define SPECIMEN_MAX_STRETCH_STEP 1e-3
+ * time (qlv_history_advance, SPECIMEN_STRETCH_STEP): an interval that moves
+ * the stretch further is cut into substeps.  The error of the hereditary integral is of the order
+ * of the curvature of sigma_e(lambda) times the substep squared: 4e-3 in
+ * stretch keeps it near 1e-7 of the peak force on the seed's ramp-hold
+ * (against the FMU's CVODE at 1e-11: 5e-8 of the peak), far below what lab
+ * data resolve, at a quarter of the cost of 1e-3. */
 /* A substep count that bounds the work of a sample whatever its stretch. */
 #define SPECIMEN_MAX_SUBSTEPS 100000
 
@@ -116,7 +117,17 @@ static void store(const SpecimenOutputs *out, size_t k, double lambda, double si
 int specimen_run(const SpecimenGeometry *g, const FilmLaw *law, size_t n, const double *t, const double *d,
                  const SpecimenOutputs *out, char *msg, size_t msg_len)
 {
+    return specimen_run_with_step(g, law, SPECIMEN_STRETCH_STEP, n, t, d, out, msg, msg_len);
+}
+
+int specimen_run_with_step(const SpecimenGeometry *g, const FilmLaw *law, double stretch_step, size_t n,
+                           const double *t, const double *d, const SpecimenOutputs *out, char *msg, size_t msg_len)
+{
     if (specimen_check(g, law, msg, msg_len) != 0) return -1;
+    if (!(stretch_step >= 1e-6 && stretch_step <= 1.0)) {
+        snprintf(msg, msg_len, "stretch step = %s is out of range: allowed range is [1e-6, 1]", TXT_NUM(stretch_step));
+        return -1;
+    }
     if (n == 0) return 0;
     const OgdenPrestretched elastic = ogden_in(&law->ogden, g->mode, g->lambda_p);
     double lambda;
@@ -134,13 +145,15 @@ int specimen_run(const SpecimenGeometry *g, const FilmLaw *law, size_t n, const 
                      "(time must increase)", k, TXT_NUM(t[k]), TXT_NUM(t[k - 1]));
             return -1;
         }
-        const double moves = fabs(lambda_to - lambda) / SPECIMEN_MAX_STRETCH_STEP;
+        const double moves = fabs(lambda_to - lambda) / stretch_step;
         const int substeps = moves < 1.0 ? 1 : moves < SPECIMEN_MAX_SUBSTEPS ? (int)ceil(moves) : SPECIMEN_MAX_SUBSTEPS;
-        const double lambda_from = lambda;
+        const double lambda_from = lambda, dt_sub = dt / substeps;
+        double decay[PRONY_MAX_TERMS];
+        for (int i = 0; i < law->prony.n; ++i) decay[i] = exp(-law->prony.nu[i] * dt_sub);
         for (int s = 1; s <= substeps; ++s) {
             const double l = s == substeps ? lambda_to : lambda_from + (lambda_to - lambda_from) * s / substeps;
             const double sigma_next = ogden_stress_at(&elastic, l);
-            qlv_history_advance(&law->prony, sigma_e, sigma_next, dt / substeps, h);
+            qlv_history_advance_with(&law->prony, decay, sigma_e, sigma_next, dt_sub, h);
             sigma_e = sigma_next;
         }
         lambda = lambda_to;

@@ -51,5 +51,11 @@ int specimen_check(const SpecimenGeometry *g, const FilmLaw *law, char *msg, siz
  * that is not > 0, a time that does not increase, a non-finite value). */
 int specimen_run(const SpecimenGeometry *g, const FilmLaw *law, size_t n, const double *t, const double *d,
                  const SpecimenOutputs *out, char *msg, size_t msg_len);
+/* The same with the largest stretch substep over which sigma_e is taken as
+ * linear in time (SPECIMEN_STRETCH_STEP by default; the error of the
+ * hereditary integral falls as its square), in [1e-6, 1]. */
+int specimen_run_with_step(const SpecimenGeometry *g, const FilmLaw *law, double stretch_step, size_t n,
+                           const double *t, const double *d, const SpecimenOutputs *out, char *msg, size_t msg_len);
+#define SPECIMEN_STRETCH_STEP 4e-3
 
 #endif

@@ -69,7 +69,7 @@ def raw(fmu_path: Path):
 # finish together instead of one waiting through a long last test.  Whole
 # modules move, in their own order, so that no module-scoped fixture is set
 # up twice.
-LONGEST_FIRST = ("test_wheel.py", "test_model_exchange_global_error.py", "test_fit.py", "test_seed_claims.py", "test_frame_design.py",
+LONGEST_FIRST = ("test_wheel.py", "test_film_identification.py", "test_model_exchange_global_error.py", "test_fit.py", "test_seed_claims.py", "test_frame_design.py",
                  "test_load_scenarios.py", "test_never_nan.py", "test_harness.py", "test_sweep.py", "test_examples.py")
 
 

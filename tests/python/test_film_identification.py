@@ -25,6 +25,9 @@ from deasim.runtime.parameters import load_parameters
 from deasim.runtime.profiles import VoltageProfile
 from deasim.runtime.resources import data_dir
 
+# one worker runs the module, so that its fits (module fixtures) are made once
+pytestmark = pytest.mark.xdist_group("film-identification")
+
 DATA = Path(__file__).resolve().parents[1] / "data" / "vhb4910"
 RELAXATION = sorted((DATA / "single-step-relaxation").glob("*.csv"))
 LOADING = sorted((DATA / "uniaxial-loading-unloading").glob("*.csv"))
@@ -49,9 +52,12 @@ def test_pure_shear_specimen_is_the_fmus_film_without_its_frame(fmu_path):
     x = np.array([motion.state(float(tt))[0] for tt in t])
     g = Geometry("pure-shear", DEFAULTS["film.x_ref"], DEFAULTS["film.y_ref"] * DEFAULTS["film.z_ref"],
                  DEFAULTS["film.lambda_p"])
-    lib_force = run_specimen(g, SEED_LAW, t, x - DEFAULTS["film.x_ref"]).force
-    # measured 3.2e-9 of the peak: the sampled ramp's corners and CVODE's tolerance
-    assert np.max(np.abs(lib_force - fmu_force)) <= 1e-7 * np.max(fmu_force)
+    peak = np.max(fmu_force)
+    # the library takes sigma_e linear in time over stretch substeps (film_specimen.c):
+    # measured 3.9e-8 of the peak at its default 4e-3, 3.2e-9 at 1e-3, the square law
+    errors = [np.max(np.abs(run_specimen(g, SEED_LAW, t, x - DEFAULTS["film.x_ref"], step).force - fmu_force)) / peak
+              for step in (0.0, 1e-3)]
+    assert errors[0] <= 1e-7 and errors[1] <= 1e-8 and errors[0] / errors[1] >= 8.0, errors
 
 
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
@@ -78,7 +84,7 @@ def test_the_fmu_takes_three_ogden_and_four_prony_terms(fmu_path, fmi_type):
         res = res[keep]
     g = Geometry("pure-shear", DEFAULTS["film.x_ref"], DEFAULTS["film.y_ref"] * DEFAULTS["film.z_ref"],
                  DEFAULTS["film.lambda_p"])
-    lib = run_specimen(g, law, res["time"], np.interp(res["time"], t, x) - DEFAULTS["film.x_ref"]).force
+    lib = run_specimen(g, law, res["time"], np.interp(res["time"], t, x) - DEFAULTS["film.x_ref"], 1e-3).force
     # measured 1.6e-8 of the peak in both interfaces (the solvers at rtol 1e-10)
     assert np.max(np.abs(res["F_ve"] - lib)) <= 2e-7 * np.max(lib)
 
@@ -103,7 +109,7 @@ def test_the_fmu_as_a_test_specimen_is_the_library_specimen_slack_included(fmu_p
     res = simulate_fmu(str(fmu_path), fmi_type="CoSimulation", relative_tolerance=1e-10, start_time=0.0,
                        stop_time=float(t[-1]), output_interval=0.01, input=table, output=["F_f", "F_ve", "z", "lambda"],
                        start_values=params, logger=lambda *a: None)
-    lib = run_specimen(Geometry(mode, L0, 0.011 * 0.002), law, res["time"], np.interp(res["time"], t, x) - L0)
+    lib = run_specimen(Geometry(mode, L0, 0.011 * 0.002), law, res["time"], np.interp(res["time"], t, x) - L0, 1e-3)
     assert lib.slack.sum() > 100 and np.all(res["F_f"][lib.slack] == 0.0)
     assert np.max(np.abs(res["F_f"] - lib.force)) <= 1e-7 * lib.force.max()
     # the thickness of the deformation: z' lambda^-1/2 or z' lambda^-2
@@ -413,7 +419,8 @@ def run_deasim(*args: str) -> subprocess.CompletedProcess:
 def test_identify_then_predict_from_the_command_line(tmp_path):
     film = tmp_path / "film.json"
     geometry = ["--mode", "uniaxial", "--gauge-length", "80", "--area", "22"]
-    r = run_deasim("identify", *map(str, RELAXATION), *geometry, "--out", str(film), "--report", str(tmp_path / "fit"),
+    fitted = RELAXATION[::3]  # three of the eight: the command, not the fit, is under test here
+    r = run_deasim("identify", *map(str, fitted), *geometry, "--out", str(film), "--report", str(tmp_path / "fit"),
                    "--quiet")
     assert r.returncode == 0, r.stderr
     for text in ("Ogden p = 2, Prony r = 2", "fit window 0 to 1802.04 s", "weighting:", "95 % interval",
@@ -422,8 +429,8 @@ def test_identify_then_predict_from_the_command_line(tmp_path):
     doc = json.loads(film.read_text())
     assert set(doc["values"]) == {"ogden.mu1", "ogden.alpha1", "ogden.mu2", "ogden.alpha2",
                                   "prony.c1", "prony.nu1", "prony.c2", "prony.nu2"}
-    assert len(doc["identification"]["metrics"]) == 8
-    assert sorted(p.name for p in (tmp_path / "fit").glob("*.png")) == sorted(f"{p.stem}.png" for p in RELAXATION)
+    assert len(doc["identification"]["metrics"]) == 3
+    assert sorted(p.name for p in (tmp_path / "fit").glob("*.png")) == sorted(f"{p.stem}.png" for p in fitted)
     # the SSP start values, as fmpy's SSP reader takes them (validated against SSP 1.0's schema)
     from fmpy.ssp.ssd import read_ssv
 

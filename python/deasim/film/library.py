@@ -16,7 +16,7 @@ import numpy as np
 from deasim.runtime.resources import data_dir
 
 ENV_LIBRARY = "DEASIM_FILM_LIBRARY"
-ABI_VERSION = 1
+ABI_VERSION = 2
 MODES = {"pure-shear": 0, "uniaxial": 1, "equibiaxial": 2}
 
 _DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
@@ -48,7 +48,7 @@ def _load(path: str) -> ctypes.CDLL:
     size_t = ctypes.c_size_t
     lib.deafilm_specimen_run.restype = ctypes.c_int
     lib.deafilm_specimen_run.argtypes = [
-        ctypes.c_int, ctypes.c_double, ctypes.c_double, ctypes.c_double,
+        ctypes.c_int, ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_double,
         ctypes.c_int, _DOUBLES, _DOUBLES, ctypes.c_int, _DOUBLES, _DOUBLES,
         size_t, _DOUBLES, _DOUBLES, _DOUBLES, _DOUBLES, _BYTES, ctypes.c_char_p, size_t]
     lib.deafilm_elastic.restype = ctypes.c_int
@@ -147,10 +147,13 @@ def _arrays(law: FilmLaw) -> tuple[np.ndarray, ...]:
     return arr(law.mu), arr(law.alpha), arr(law.c), arr(law.nu)
 
 
-def run_specimen(geometry: Geometry, law: FilmLaw, t: np.ndarray, displacement: np.ndarray) -> SpecimenResult:
+def run_specimen(geometry: Geometry, law: FilmLaw, t: np.ndarray, displacement: np.ndarray,
+                 stretch_step: float = 0.0) -> SpecimenResult:
     """The specimen's force over a test: t [s] and the grip displacement
     [m] from the gauge length, linear in time between samples; the film
-    rested at the first displacement before t[0]."""
+    rested at the first displacement before t[0]. stretch_step: the largest
+    stretch substep of the hereditary integral (0: the library's 4e-3; its
+    error falls as the square of it)."""
     lib = library()
     t = np.ascontiguousarray(t, dtype=np.float64)
     d = np.ascontiguousarray(displacement, dtype=np.float64)
@@ -162,7 +165,7 @@ def run_specimen(geometry: Geometry, law: FilmLaw, t: np.ndarray, displacement: 
     mu, alpha, c, nu = _arrays(law)
     msg = ctypes.create_string_buffer(512)
     rc = lib.deafilm_specimen_run(MODES[geometry.mode], geometry.gauge_length, geometry.area, geometry.prestretch,
-                                  law.ogden_terms, mu, alpha, law.prony_terms, c, nu, n, t, d, force, stress,
+                                  float(stretch_step), law.ogden_terms, mu, alpha, law.prony_terms, c, nu, n, t, d, force, stress,
                                   slack, msg, len(msg))
     if rc != 0:
         raise FilmLibraryError(msg.value.decode(errors="replace"))
