@@ -270,11 +270,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from deasim.tools.sweep import Spec
 
     spec = Spec.load(args.spec)
-    rows, wall = sweep(args.spec, args.out, args.scheduler, args.workers, args.fmu, progress=not args.quiet)
+    extra = command_params(args)
+    spec.params.update(extra)
+    rows, wall = sweep(args.spec, args.out, args.scheduler, args.workers, args.fmu, progress=not args.quiet,
+                       params=extra)
     print(describe(spec, rows))
     print(f"wall time {wall:.2f} s for {len(rows)} runs ({wall / max(len(rows), 1) * 1e3:.1f} ms per run)")
     if args.speedup:
-        one_rows, one = sweep(args.spec, Path(args.out) / "one-worker", None, 1, args.fmu, progress=not args.quiet)
+        one_rows, one = sweep(args.spec, Path(args.out) / "one-worker", None, 1, args.fmu, progress=not args.quiet,
+                              params=extra)
         same = all(a.get(k) == b.get(k) or (isinstance(a.get(k), float) and math.isnan(a[k]) and math.isnan(b[k]))
                    for a, b in zip(rows, one_rows) for k in a if k != "worker_pid")
         print(f"with 1 worker: {one:.2f} s; speed-up {one / wall:.2f} with "
@@ -390,6 +394,8 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", required=True, metavar="RESULTS")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.add_argument("--speedup", action="store_true", help="run again with 1 worker and print the speed-up")
+    sw.add_argument("--params", metavar="FILE.json", help="base parameters over the SPEC's (a film from deasim identify)")
+    sw.add_argument("--param", action="append", metavar="NAME=VALUE", help="one base parameter (repeatable)")
     sw.set_defaults(func=cmd_sweep)
 
     ft = sub.add_parser("fit", help="identify the film's constants from measured force data (seed eq. 40, refined)")

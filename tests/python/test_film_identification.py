@@ -464,3 +464,27 @@ def test_identify_refuses_bad_geometry_with_the_allowed_range(tmp_path, args, me
 
 
 
+
+
+def test_a_film_json_drives_run_paper_design_and_sweep(tmp_path):
+    """film.json (its "values") is --params to run, paper, design and sweep,
+    and the FMU runs with it: `deasim run step-response` with an identified
+    VHB film (both Ogden exponents positive) writes other results than with
+    the defaults."""
+    from deasim.cli import build_parser, command_params
+
+    law = FilmLaw((2.2e5, 5.8e3), (0.94, 3.09), (0.62, 0.22), (1.06, 0.022))
+    film = tmp_path / "film.json"
+    film.write_text(json.dumps({"values": law.parameters(), "identification": {"mode": "uniaxial"}}))
+    parser = build_parser()
+    for argv in (["run", "step-response", "--params", str(film)], ["paper", "--params", str(film)],
+                 ["sweep", "spec.json", "--out", "o", "--params", str(film)]):
+        assert command_params(parser.parse_args(argv)) == law.parameters(), argv
+    design = parser.parse_args(["design", "--out", "f.json", "--params", str(film)])
+    assert load_parameters(design.params) == law.parameters()
+    r = run_deasim("run", "step-response", "--params", str(film), "--out", str(tmp_path / "run"), "--quiet")
+    assert r.returncode == 0, r.stderr
+    r0 = run_deasim("run", "step-response", "--out", str(tmp_path / "run0"), "--quiet")
+    assert r0.returncode == 0, r0.stderr
+    csv_film, csv_default = (next((tmp_path / d).rglob("*.csv")).read_text() for d in ("run", "run0"))
+    assert csv_film != csv_default

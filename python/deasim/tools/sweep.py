@@ -360,8 +360,12 @@ def describe(spec: Spec, rows: list[dict[str, Any]]) -> str:
 
 
 def sweep(spec_path: str | Path, out: str | Path, scheduler: str | None = None, workers: int | None = None,
-          fmu: str | Path | None = None, progress: bool = False) -> tuple[list[dict[str, Any]], float]:
+          fmu: str | Path | None = None, progress: bool = False,
+          params: dict[str, Any] | None = None) -> tuple[list[dict[str, Any]], float]:
+    """Runs a SPEC; `params` (deasim sweep --params, a film from deasim
+    identify for instance) override the SPEC's base parameters."""
     spec = Spec.load(spec_path)
+    spec.params.update(params or {})
     t0 = time.perf_counter()
     rows = run_dask(spec, scheduler, workers, fmu, progress)
     wall = time.perf_counter() - t0
