@@ -157,6 +157,7 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
         m->x_min = fmax(m->x_min, lo);
         m->x_max = fmin(m->x_max, hi);
     }
+    m->volt.everywhere = m->x_max > 0.0 ? dea_voltage_limit(m, m->x_max) : 0.0;
     /* eq. (4): the resistances enter the rates and their partials as R, 1/R
      * and 1/(R C): each within 2^1000 wherever the film can be, so that the
      * circuit's rate (-1/(R_E C) - 1/(R_L C)) and the losses R_E i^2 stay
@@ -375,6 +376,8 @@ double dea_voltage_limit(const DeaModel *m, double x_max)
 
 int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *where, char *msg, size_t msg_len)
 {
+    /* the common case in one comparison: x_max is inside the model's range */
+    if (fabs(V_B) <= m->volt.everywhere && x_max <= m->x_max) return 0;
     const double limit = dea_voltage_limit(m, x_max);
     if (fabs(V_B) <= limit) return 0;
     snprintf(msg, msg_len,

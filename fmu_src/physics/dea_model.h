@@ -82,6 +82,9 @@ extern const int DEA_HISTORY_STATE[DEA_PRONY_TERMS];
  * parameters: logarithms at x = 1 m and the closed form's factors. */
 typedef struct {
     double ln_maxwell, ln_power, ln_energy;
+    /* the limit at the largest position the model holds: every |V_B| up to
+     * it is within the limit wherever the film is (the limit falls with x) */
+    double everywhere;
     double A, B, C;
     int closed_form;
 } VoltageLimit;

@@ -27,19 +27,15 @@ double film_cross_section(const FilmGeometry *g, double x)
 
 double film_capacitance(const FilmGeometry *g, double x)
 {
-    switch (g->mode) {
-    case DEFORMATION_UNIAXIAL: /* eps x (y'/sqrt(lambda)) / (z'/sqrt(lambda)) */
-        return g->eps * g->y_ref * x / g->z_ref;
-    case DEFORMATION_EQUIBIAXIAL: { /* eps x (lambda y') / (z'/lambda^2) */
-        const double lambda = film_stretch(g, x);
-        return g->eps * g->y_ref * x * (lambda * lambda * lambda) / g->z_ref;
-    }
-    default: {
+    if (g->mode == DEFORMATION_PURE_SHEAR) { /* the seed's film, the common case first */
         /* y_p = lambda_p y' is the prestretched width (seed-notes, eq. 2) */
         const double y_p = g->lambda_p * g->y_ref;
         return g->eps * y_p * g->lambda_p * x * x / (g->z_ref * g->x_ref);
     }
-    }
+    if (g->mode == DEFORMATION_UNIAXIAL) /* eps x (y'/sqrt(lambda)) / (z'/sqrt(lambda)) */
+        return g->eps * g->y_ref * x / g->z_ref;
+    const double lambda = film_stretch(g, x); /* equibiaxial: eps x (lambda y') / (z'/lambda^2) */
+    return g->eps * g->y_ref * x * (lambda * lambda * lambda) / g->z_ref;
 }
 
 double film_capacitance_dx(const FilmGeometry *g, double x)
