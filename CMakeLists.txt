@@ -118,7 +118,7 @@ endif()
 # shim, the interface token; exports restricted to the standard's functions
 # (a version script for ELF; on Windows the headers' dllexport, and libgcc
 # linked in so that the DLL needs nothing beyond the system's).
-set(DEA_CORE_SOURCES fmu_src/core/instance.c fmu_src/core/outputs.c fmu_src/core/variables.c fmu_src/core/cs_step.c
+set(DEA_CORE_SOURCES fmu_src/core/log.c fmu_src/core/table.c fmu_src/core/instance.c fmu_src/core/outputs.c fmu_src/core/variables.c fmu_src/core/cs_step.c
   fmu_src/core/model_exchange.c fmu_src/core/partials.c fmu_src/core/fmu_state.c)
 function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
   add_library(${NAME}_core STATIC ${DEA_CORE_SOURCES} ${BINDING_SOURCE} ${gen_dir}/token.c)

@@ -16,40 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define LOG_NAME(id, name, description) name,
-const char *const INST_LOG_CATEGORY_NAMES[INST_N_LOG_CATEGORIES] = {INST_LOG_CATEGORIES(LOG_NAME)};
-
-const VarInfo core_var_table[] = {MODEL_VARIABLES(VAR_INFO)};
-const size_t core_nvars = sizeof core_var_table / sizeof core_var_table[0];
-
-/* ---- logging -------------------------------------------------------------- */
-
-/* A message of a category to the environment's logger, when the category is on. */
-static void log_va(Instance *c, InstStatus status, int category, const char *fmt, va_list ap)
-{
-    if (!c || !c->logger) return;
-    if (!c->log_enabled[category] && !c->log_enabled[LOG_ALL]) return;
-    char text[1536];
-    vsnprintf(text, sizeof text, fmt, ap);
-    c->logger(c->env, c->name, status, INST_LOG_CATEGORY_NAMES[category], text);
-}
-
-void core_log_message(Instance *c, InstStatus status, int category, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    log_va(c, status, category, fmt, ap);
-    va_end(ap);
-}
-
-void inst_log_error(Instance *c, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    log_va(c, INST_ERROR, LOG_ERROR, fmt, ap);
-    va_end(ap);
-}
-
 InstMode inst_mode(const Instance *c) { return (InstMode)c->s.mode; }
 
 int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, const char *(*mode_text)(InstMode))
@@ -66,67 +32,6 @@ int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, 
     return 0;
 }
 InstKind inst_kind(const Instance *c) { return (InstKind)c->s.kind; }
-
-/* ---- variables -------------------------------------------------------------- */
-
-const VarInfo *core_find_var(unsigned vr)
-{
-    size_t lo = 0, hi = core_nvars; /* the table is sorted by value reference */
-    while (lo < hi) {
-        const size_t mid = (lo + hi) / 2;
-        if (core_var_table[mid].vr == vr) return &core_var_table[mid];
-        if (core_var_table[mid].vr < vr) lo = mid + 1;
-        else hi = mid;
-    }
-    return NULL;
-}
-
-/* Where a stored variable lives in a state (NULL for the computed locals). */
-char *core_var_address(DynState *s, const VarInfo *v)
-{
-    switch (v->group) {
-    case VG_MODEL:
-        if (v->causality == VC_INPUT) return (char *)&s->inputs + v->offset;
-        if (v->causality == VC_OUTPUT) return (char *)&s->outputs + v->offset;
-        return (char *)&s->params + v->offset;
-    case VG_SOLVER: return (char *)&s->solver + v->offset;
-    case VG_COUNTER: return (char *)&s->counters + v->offset;
-    default: return NULL;
-    }
-}
-
-double core_stored_value(DynState *s, const VarInfo *v)
-{
-    const char *a = core_var_address(s, v);
-    return v->type == VT_REAL ? *(const double *)a : (double)*(const int *)a;
-}
-
-static const char *type_name(VarType t) { return t == VT_REAL ? "Real" : t == VT_INTEGER ? "Integer" : "Boolean"; }
-
-const VarInfo *core_lookup(Instance *c, const char *fn, unsigned vr, VarType type)
-{
-    const VarInfo *v = core_find_var(vr);
-    if (!v) {
-        LOG_ERR(c, "%s: unknown value reference %u", fn, vr);
-        return NULL;
-    }
-    if (v->type != type) {
-        LOG_ERR(c, "%s: value reference %u (%s) is a %s, not a %s", fn, vr, v->name, type_name(v->type), type_name(type));
-        return NULL;
-    }
-    return v;
-}
-
-InstStatus inst_no_such_variables(Instance *c, const char *fn, const char *type, const unsigned vr[], size_t n)
-{
-    if (n == 0) return INST_OK;
-    const VarInfo *v = core_find_var(vr[0]);
-    if (v)
-        LOG_ERR(c, "%s: value reference %u (%s) is a %s, not a %s (this FMU has no %s variables)", fn, vr[0], v->name,
-                type_name(v->type), type, type);
-    else LOG_ERR(c, "%s: unknown value reference %u (this FMU has no %s variables)", fn, vr[0], type);
-    return INST_ERROR;
-}
 
 /* ---- defaults, model and solver ------------------------------------------------ */
 
@@ -158,6 +63,13 @@ int core_build_model(const DynState *s, Model *m, char *msg, size_t len)
         if (var_range_check(v->range, v->name, core_stored_value((DynState *)s, v), msg, len) != 0) return -1;
     }
     return model_build(&s->params, m, msg, len);
+}
+
+InstStatus core_refresh_outputs(Instance *c, const char *fn)
+{
+    if (!c->s.outputs_dirty) return INST_OK;
+    if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
+    return core_update_outputs(c, fn);
 }
 
 InstStatus core_ensure_model(Instance *c, const char *fn)

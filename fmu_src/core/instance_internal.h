@@ -70,6 +70,9 @@ int core_build_model(const DynState *s, Model *m, char *msg, size_t len);
 /* Co-Simulation: the solver made for the model's split of its states. */
 InstStatus core_fit_solver(Instance *c, const char *fn);
 InstStatus core_ensure_model(Instance *c, const char *fn);
+/* The outputs up to date, the model built first (after
+ * core_me_settle_inputs, where the API's entry calls it). */
+InstStatus core_refresh_outputs(Instance *c, const char *fn);
 SolverLimits core_solver_limits(const SolverParams *p);
 /* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's
  * magnitude (at least 1 s). */

@@ -285,7 +285,7 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
     memcpy(c->s.y, y, sizeof p.y);
     c->s.ref = ref;
     c->s.outputs_dirty = 1;
-    if (core_update_outputs(c, "update of the discrete states") != INST_OK) return INST_OK;
+    if (core_refresh_outputs(c, "update of the discrete states") != INST_OK) return INST_OK;
     return core_check_warnings(c, c->s.time);
 }
 
@@ -321,6 +321,6 @@ InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, in
                   TXT_NUM(c->s.time));
     *terminate = 0;
     c->s.outputs_dirty = 1;
-    if (core_update_outputs(c, "completed integrator step") != INST_OK) return INST_OK;
+    if (core_refresh_outputs(c, "completed integrator step") != INST_OK) return INST_OK;
     return core_check_warnings(c, c->s.time);
 }

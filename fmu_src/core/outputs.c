@@ -148,15 +148,14 @@ int core_compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, Solv
     return core_compute_outputs_checked(c, s, out, counters, 0, msg, len);
 }
 
-/* Brings the outputs up to date.  Returns INST_OK, or INST_ERROR (bad
- * parameters) or INST_WARNING (inputs outside the domain, or outputs that
+/* Brings the outputs up to date, the model built and Model Exchange's
+ * inputs settled (core_refresh_outputs, at the API's entry).  Returns
+ * INST_OK, or INST_WARNING (inputs outside the domain, or outputs that
  * would not be finite: the outputs keep their last values rather than turn
  * NaN, and the message says why). */
 InstStatus core_update_outputs(Instance *c, const char *fn)
 {
-    core_me_settle_inputs(c);
     if (!c->s.outputs_dirty) return INST_OK;
-    if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
     if (core_compute_outputs(c, &c->s, &c->s.outputs, &c->s.counters, c->msg, sizeof c->msg) != 0) {
         if (!c->s.stale_warned) LOG_WARN(c, "%s: outputs not updated: %s", fn, c->msg);
         c->s.stale_warned = 1;

@@ -44,6 +44,7 @@ static int local_value(Instance *c, const VarInfo *v, double *value)
 
 InstStatus inst_get_real(Instance *c, const char *fn, const unsigned vr[], size_t n, double value[])
 {
+    core_me_settle_inputs(c);
     InstStatus status = INST_OK;
     for (size_t i = 0; i < n; ++i) {
         if (vr[i] == INST_TIME_VR) { /* the independent variable (FMI 3 declares it) */
@@ -53,7 +54,7 @@ InstStatus inst_get_real(Instance *c, const char *fn, const unsigned vr[], size_
         const VarInfo *v = core_lookup(c, fn, vr[i], VT_REAL);
         if (!v) return INST_ERROR;
         if (v->causality == VC_OUTPUT) {
-            const InstStatus s = core_update_outputs(c, fn);
+            const InstStatus s = core_refresh_outputs(c, fn);
             if (s == INST_ERROR) return INST_ERROR;
             if (s > status) status = s;
         }
@@ -84,12 +85,13 @@ InstStatus inst_get_real(Instance *c, const char *fn, const unsigned vr[], size_
 
 static InstStatus get_int_like(Instance *c, const char *fn, VarType type, const unsigned vr[], size_t n, int value[])
 {
+    core_me_settle_inputs(c);
     InstStatus status = INST_OK;
     for (size_t i = 0; i < n; ++i) {
         const VarInfo *v = core_lookup(c, fn, vr[i], type);
         if (!v) return INST_ERROR;
         if (v->causality == VC_OUTPUT) {
-            const InstStatus s = core_update_outputs(c, fn);
+            const InstStatus s = core_refresh_outputs(c, fn);
             if (s == INST_ERROR) return INST_ERROR;
             if (s > status) status = s;
         }
