@@ -256,6 +256,10 @@ add_test(NAME c_cvode_driver COMMAND test_cvode_driver)
 
 # Benchmark: fmi2DoStep timed from C through dlopen (not a test).
 add_executable(bench_dostep bench/bench_dostep.c ${CMAKE_BINARY_DIR}/generated/ConstantForceDEA/token.c)
+# with valgrind's client requests where the header is there: one callgrind dump per doStep
+if(EXISTS /usr/include/valgrind/callgrind.h)
+  target_compile_definitions(bench_dostep PRIVATE DEA_STEP_DUMPS)
+endif()
 target_include_directories(bench_dostep PRIVATE ${FMI_HEADERS_DIR} fmu_src/core)
 target_link_libraries(bench_dostep PRIVATE ${CMAKE_DL_LIBS})
 add_custom_target(bench

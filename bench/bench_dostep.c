@@ -15,6 +15,17 @@
 
 #include "fmi2Functions.h"
 
+/* Under callgrind (DEA_STEP_DUMPS), the cost of each doStep is dumped on its
+ * own (run with --toggle-collect=fmi2DoStep --combine-dumps=yes): the
+ * per-step counts of ./build.sh bench.  Outside valgrind the macro does
+ * nothing. */
+#ifdef DEA_STEP_DUMPS
+#include <valgrind/callgrind.h>
+#define STEP_DONE() CALLGRIND_DUMP_STATS
+#else
+#define STEP_DONE() ((void)0)
+#endif
+
 /* the token of the FMU this program was built with (generated), used when
  * the GUID argument is "-" */
 extern const char INST_TOKEN[];
@@ -126,6 +137,7 @@ static int run_cycle(const Api *f, fmi2Component c, const Cycle *cyc, double h, 
                 free(ns);
                 return 1;
             }
+            STEP_DONE();
         }
         ns[r] = now_ns() - t0;
         f->GetReal(c, out_vr, 1, &fa);

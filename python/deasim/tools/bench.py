@@ -125,6 +125,63 @@ def callgrind_per_step(steps: tuple[float, ...] = (1e-3, 1e-2, 0.1)) -> tuple[st
     return "\n".join(lines), per_step
 
 
+def step_costs(h: float) -> np.ndarray | None:
+    """Instructions of every fmi2DoStep of the default 6 kV work cycle at
+    step h, one callgrind dump per step (the C driver's client request,
+    counting inside fmi2DoStep only): deterministic, and the worst step is
+    seen, not only the mean. None without valgrind or the driver."""
+    import shutil
+    import tempfile
+
+    from fmpy import extract, read_model_description
+
+    exe = data_dir() / "bench_dostep"
+    if shutil.which("valgrind") is None or not exe.exists():
+        return None
+    fmu = default_fmu_path()
+    unzipped = extract(str(fmu))
+    with tempfile.TemporaryDirectory() as tmp:
+        out_file = Path(tmp) / "steps.out"
+        try:
+            so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA.so"
+            guid = read_model_description(str(fmu)).guid
+            run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
+                                  "--toggle-collect=fmi2DoStep", "--combine-dumps=yes", "--dump-instr=no",
+                                  "--dump-line=no", str(exe), str(so), guid, "1", "1e-6", "5", repr(h)],
+                                 capture_output=True, text=True, timeout=1800)
+            if run.returncode != 0 or not out_file.exists():
+                return None
+            with open(out_file) as fh:
+                counts = [int(line.split()[1]) for line in fh if line.startswith("summary:")]
+        finally:
+            shutil.rmtree(unzipped, ignore_errors=True)
+    n = int(round(56.0 / h))  # the driver's cycle: 2 x 28 s; the last dump is the program's end
+    return np.asarray(counts[:n], dtype=float) if len(counts) >= n else None
+
+
+def step_cost_report(steps: tuple[float, ...] = (1e-3, 1e-2)) -> list[str]:
+    """The worst doStep (and where), the 99.99th percentile and the mean of
+    the default work cycle (voltage on at 0 s, off at 28 s), and the steps
+    around both switches."""
+    lines = []
+    for h in steps:
+        a = step_costs(h)
+        if a is None:
+            lines.append(f"  {h:g} s steps: no per-step counts (valgrind or build/bench_dostep with its client "
+                         "requests missing)")
+            continue
+        t = np.arange(a.size) * h
+        worst = int(np.argmax(a))
+        active = t < 26.5  # the voltage on and the platform moving (the cycle's opening)
+        lines.append(f"  {h:g} s steps ({a.size}): worst {a[worst]:,.0f} instructions at t = {t[worst]:.3f} s, "
+                     f"p99.99 {np.percentile(a, 99.99):,.0f}, mean {a.mean():,.0f} (active part 0-26.5 s: "
+                     f"{a[active].mean():,.0f})")
+        off = int(round(28.0 / h))
+        lines.append("    voltage on at 0 s, the first steps: " + ", ".join(f"{v:,.0f}" for v in a[:5]))
+        lines.append("    voltage off at 28 s, the first steps: " + ", ".join(f"{v:,.0f}" for v in a[off:off + 5]))
+    return lines
+
+
 def c_ns_per_step(text: str) -> dict[float, float]:
     """The C driver's median ns per doStep, by communication step, from its table."""
     import re
@@ -309,6 +366,8 @@ def main(args: argparse.Namespace) -> int:
     print("\n== callgrind: instructions inside fmi2DoStep (deterministic)")
     cg_text, _ = callgrind_per_step()
     print(cg_text)
+    print("\n== callgrind, every doStep on its own: the worst step (a real-time target pays for it)")
+    print("\n".join(step_cost_report()))
     print("\n== through Python: Actuator.run on the default work cycle, tolerance 1e-6, every output (median of runs)")
     for fmi in (2, 3):
         for dt in (1e-3, 1e-2):
