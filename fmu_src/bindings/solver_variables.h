@@ -16,7 +16,7 @@
  * (CVODE's max order 5, 7 error-test and 10 convergence failures per step,
  * no largest step) except max_steps, which counts internal steps per
  * doStep (CVODE's mxstep counts per CVode call, one step each here).  The
- * ranges bound the work of every doStep (README, "Bounded work"). */
+ * ranges bound the work of every doStep (docs/performance.md, "Bounded work"). */
 #define SOLVER_PARAMETER_ROWS(X) \
     X(301, "solver.max_steps", INTEGER, PARAMETER, FIXED, EXACT, SOLVER, max_steps, "", 100000, RANGE_MAX_STEPS, DEP_NONE, 0, "Most CVODE internal steps within one doStep (1 to 1000000)") \
     X(302, "solver.max_order", INTEGER, PARAMETER, FIXED, EXACT, SOLVER, max_order, "", 5, RANGE_BDF_ORDER, DEP_NONE, 0, "Highest BDF order (1 to 5)") \

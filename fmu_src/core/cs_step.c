@@ -67,7 +67,7 @@ static double lookahead_horizon(Instance *c, const ModelTrajectory *tr, double c
  * the communication step, and with its longer steps the global error per
  * unit of local tolerance grows: measured against tolerance-1e-12 runs on
  * the work cycle and the ramp-hold tests, a tenth keeps the worst output at
- * least as close as stopping at every t+h did (README, Performance), for
+ * least as close as stopping at every t+h did (docs/performance.md), for
  * 2 % more instructions per 1 ms step.
  * Not below 1e-12 unless the FMU's own tolerance is: at 1e-13 CVODE's first
  * step after a kink can fall below the resolution of the time. */
@@ -118,7 +118,7 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         return INST_ERROR;
     }
     /* a largest internal step below the clock's resolution at the step's
-     * end could not advance the time there (bounded work, README) */
+     * end could not advance the time there (bounded work, docs/performance.md) */
     if (s->solver.h_max > 0.0 && s->solver.h_max < core_clock_resolution(clock_end)) {
         LOG_DISCARD(c, "%s at t = %s s refused: solver.h_max = %s s is below the FMU's clock resolution there, "
                        "2^-40 max(1, |t|) = %s s: internal steps that short cannot advance the time; allowed is 0 "

@@ -36,7 +36,7 @@ typedef struct {
 } SolverLimits;
 
 /* The largest counts the instance accepts, and the smallest h_max > 0:
- * with them every advance ends after a bounded amount of work (README). */
+ * with them every advance ends after a bounded amount of work (docs/performance.md, Bounded work). */
 #define SOLVER_MAX_STEPS_LIMIT 1000000
 #define SOLVER_MAX_FAILS_LIMIT 100
 #define SOLVER_H_MAX_FLOOR 0x1p-40

@@ -1,6 +1,6 @@
 """Bounded work: every call returns, whatever in-range value it was given.
 
-The ranges (README, "Bounded work"): solver.h_max is 0 or at least 2^-40 s
+The ranges (docs/performance.md, "Bounded work"): solver.h_max is 0 or at least 2^-40 s
 and, at a step, at least the FMU clock's resolution 2^-40 max(1, |t|) there;
 solver.max_steps 1 to 10^6 internal steps per doStep; max_err_test_fails and
 max_conv_fails 1 to 100 failures per internal step; max_order 1 to 5.  Within

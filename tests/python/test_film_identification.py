@@ -319,7 +319,7 @@ def test_relaxation_constants_predict_the_loading_unloading_tests(vhb_fit):
 
 
 def test_the_stated_limit_of_qlv(vhb_fit_r4):
-    """What QLV cannot represent, with numbers (README): the force kept
+    """What QLV cannot represent, with numbers (docs/film-from-lab-tests.md): the force kept
     after the 30-minute hold, as a fraction of the peak, grows with the
     stretch in the data (0.21 at 1.5 to 0.39 at 6). QLV follows part of that
     through the ramps' durations (2 to 20 s) but not all: with four Prony

@@ -71,7 +71,7 @@ def test_libcosim_and_fmpy_agree_on_the_work_cycle(fmu_path):
 
 
 def test_libcosim_on_a_refused_step(fmu_path):
-    """What libcosim does when the FMU discards a step (documented in the README)."""
+    """What libcosim does when the FMU discards a step (documented in docs/platforms-and-interfaces.md)."""
     cs = Cosim(fmu_path, 0.01)
     cs.initial("x", 0.02)
     assert cs.step(0.0, 0.02, 0.0, 0.0)

@@ -25,7 +25,7 @@ tenth of the tolerance, is at 2 to 5) and E_RE, the loss in the electrodes,
 whose rate R_E i_B^2 is the square of a small difference, i_B = (V_B -
 q / C_DE) / R_E: on a ramp the charge's relative error is magnified by
 x / (2 tau_RC v), 25,000 at 5 mm/s, so no error control on q resolves it.
-The README (Model Exchange accuracy) gives the table.
+docs/model-exchange-accuracy.md gives the table.
 """
 
 from __future__ import annotations

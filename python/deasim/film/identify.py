@@ -254,7 +254,7 @@ def _statistics(law: FilmLaw, tests: Sequence[SpecimenTest], samples: Sequence[n
     """95 % intervals and correlations of the constants from the Jacobian
     of the weighted residuals at the optimum (central differences), with the
     residual variance as the noise: linearised, and optimistic where the
-    model's own error is correlated in time (README)."""
+    model's own error is correlated in time (docs/film-from-lab-tests.md)."""
     names = list(law.parameters())
     values = np.array(list(law.parameters().values()))
 
