@@ -327,19 +327,38 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return bench_main(args)
 
 
+def add_global_options(p: argparse.ArgumentParser, defaults: bool) -> None:
+    """The options of every command, before the command or after it: the
+    subcommand's copies leave a value given before it alone (SUPPRESS)."""
+    def d(value: Any) -> Any:
+        return value if defaults else argparse.SUPPRESS
+    p.add_argument("--fmu", default=d(None),
+                   help="path of a ConstantForceDEA FMU (default: $DEASIM_FMU, else the one the package carries)")
+    p.add_argument("--load-fmu", default=d(None), help="path of a ConstantForceDEA_Load FMU for the load scenarios "
+                   "(default: $DEASIM_LOAD_FMU, else the packaged one)")
+    p.add_argument("--fmi", type=int, choices=(2, 3), default=d(None),
+                   help="FMI version of the packaged FMU for run, demo and paper (default 2; a --fmu file has its own)")
+    p.add_argument("--interface", choices=("cs", "me"), default=d("cs"),
+                   help="run, demo and paper on Co-Simulation (the FMU's CVODE) or Model Exchange (fmpy's CVODE)")
+    p.add_argument("--debug", action="store_true", default=d(False),
+                   help="a failure prints its traceback (otherwise one line and exit status 1)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="deasim", description="Constant-force DEA simulations through the ConstantForceDEA FMU")
     from deasim import __version__
 
     p.add_argument("--version", action="version", version=f"deasim {__version__}")
-    p.add_argument("--fmu", help="path of a ConstantForceDEA FMU (default: $DEASIM_FMU, else the one the package carries)")
-    p.add_argument("--load-fmu", help="path of a ConstantForceDEA_Load FMU for the load scenarios "
-                   "(default: $DEASIM_LOAD_FMU, else the packaged one)")
-    p.add_argument("--fmi", type=int, choices=(2, 3), default=None,
-                   help="FMI version of the packaged FMU for run, demo and paper (default 2; a --fmu file has its own)")
-    p.add_argument("--interface", choices=("cs", "me"), default="cs",
-                   help="run, demo and paper on Co-Simulation (the FMU's CVODE) or Model Exchange (fmpy's CVODE)")
+    add_global_options(p, defaults=True)
+    after = argparse.ArgumentParser(add_help=False)
+    add_global_options(after, defaults=False)
     sub = p.add_subparsers(dest="command", required=True)
+    add_parser = sub.add_parser
+
+    def add_with_globals(name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        return add_parser(name, parents=[after], **kwargs)
+
+    sub.add_parser = add_with_globals  # type: ignore[method-assign]
 
     def common(sp: argparse.ArgumentParser) -> None:
         sp.add_argument("--param", action="append", metavar="NAME=VALUE", help="set one FMU parameter (repeatable)")
@@ -419,6 +438,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Exit status 0 on success, 2 for a usage error (a bad option, value or
+    input file: argparse's own and ours), 1 for a failure (the FMU refused,
+    a run failed); a traceback only with --debug."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -427,11 +449,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"deasim: error: {exc}", file=sys.stderr)
         return 2
     except (ValueError, FileNotFoundError) as exc:
+        if args.debug:
+            raise
         print(f"deasim: error: {exc}", file=sys.stderr)
         return 2
     except FMUError as exc:
+        if args.debug:
+            raise
         print(f"deasim: the FMU refused: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("deasim: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # noqa: BLE001 (a failure: one line unless --debug)
+        if args.debug:
+            raise
+        print(f"deasim: failed: {type(exc).__name__}: {exc} (run with --debug for the traceback)", file=sys.stderr)
+        return 1
