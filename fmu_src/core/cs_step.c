@@ -149,7 +149,7 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         return INST_DISCARD;
     }
     c->ctx->traj = tr;
-    const SolverLimits lim = core_solver_limits(&s->solver);
+    const SolverLimits lim = s->solver; /* SolverParams is SolverLimits (model_api.h) */
     if (!continuous) {
         /* the physical state is continuous across a jump of the inputs:
          * re-express it for the new start, and let the model see whether

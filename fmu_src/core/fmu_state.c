@@ -262,4 +262,3 @@ InstStatus inst_deserialize(Instance *c, const char *fn, const unsigned char *bu
 }
 
 /* The layout of the state, for the interface token (gen_model_description). */
-size_t inst_state_layout_size(void) { return sizeof(DynState); }

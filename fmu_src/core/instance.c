@@ -16,7 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-InstMode inst_mode(const Instance *c) { return (InstMode)c->s.mode; }
 
 int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, const char *(*mode_text)(InstMode))
 {
@@ -31,7 +30,6 @@ int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, 
     inst_log_error(c, "%s is not allowed in %s '%s'", fn, where, mode_text((InstMode)c->s.mode));
     return 0;
 }
-InstKind inst_kind(const Instance *c) { return (InstKind)c->s.kind; }
 
 /* ---- defaults, model and solver ------------------------------------------------ */
 
@@ -83,7 +81,6 @@ InstStatus core_ensure_model(Instance *c, const char *fn)
     return INST_OK;
 }
 
-SolverLimits core_solver_limits(const SolverParams *p) { return *p; }
 
 
 static int cb_rhs(double t, const double *y, double *ydot, void *user)

@@ -93,7 +93,6 @@ Instance *inst_new(InstKind kind, const char *name, const char *token, InstLogge
 void inst_free(Instance *c);
 /* Logging of a function the shim refuses (mode, arguments), or NULL-safe. */
 void inst_log_error(Instance *c, const char *fmt, ...) INST_PRINTF(2, 3);
-InstMode inst_mode(const Instance *c);
 /* The FMI 2 names of the modes, as the core's messages use them. */
 const char *inst_mode_name(InstMode m);
 
@@ -110,7 +109,6 @@ typedef struct {
  * <where> '<mode_text(mode)>'" in the standard's own words) and returns 0.
  * NULL instances are refused silently. */
 int inst_allowed(Instance *c, const char *fn, InstAllowed a, const char *where, const char *(*mode_text)(InstMode));
-InstKind inst_kind(const Instance *c);
 
 InstStatus inst_set_debug_logging(Instance *c, const char *fn, int on, size_t n, const char *const categories[]);
 InstStatus inst_setup(Instance *c, const char *fn, int tolerance_defined, double tolerance, double start,

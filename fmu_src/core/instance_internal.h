@@ -73,7 +73,6 @@ InstStatus core_ensure_model(Instance *c, const char *fn);
 /* The outputs up to date, the model built first (after
  * core_me_settle_inputs, where the API's entry calls it). */
 InstStatus core_refresh_outputs(Instance *c, const char *fn);
-SolverLimits core_solver_limits(const SolverParams *p);
 /* The FMU's clock: a multiple of 2^(e - 40) where 2^e is the time's
  * magnitude (at least 1 s). */
 double core_clock_resolution(double t);

@@ -190,7 +190,6 @@ void solver_free(Solver *s)
     free(s);
 }
 
-void solver_set_user(Solver *s, void *user) { s->problem.user = user; }
 
 void solver_shape(const Solver *s, int *n_solved, int *n_quad)
 {

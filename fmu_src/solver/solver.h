@@ -52,8 +52,6 @@ Solver *solver_create(const SolverProblem *problem, char *msg, size_t msg_len);
 void solver_free(Solver *s);
 /* The problem's size: solved states and quadratures. */
 void solver_shape(const Solver *s, int *n_solved, int *n_quad);
-/* The user data the callbacks receive, replaced (the instance moves). */
-void solver_set_user(Solver *s, void *user);
 /* (Re)starts the integration at t from y (solved states, then
  * quadratures): the history is discarded, as it must be at a
  * discontinuity.  Absolute tolerances are rtol * scale per state; with

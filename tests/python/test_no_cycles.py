@@ -122,3 +122,16 @@ def test_the_graphs_see_the_layers(finder):
         assert ("fmu_src/fmi/fmi2_functions.c", "fmu_src/core/instance.c") in edges
     else:
         assert ("deasim.cli", "deasim.runtime.actuator") in edges
+
+
+def test_fmpy_is_used_through_its_public_api():
+    """No private name of fmpy (an import of _x, or the loaded library's
+    ctypes internals) in deasim."""
+    import re
+
+    bad = []
+    for path in sorted((ROOT / "python" / "deasim").rglob("*.py")):
+        text = path.read_text()
+        for pattern in (r"from fmpy[\w.]* import[^\n]*\b_\w+", r"\bdll\._\w+", r"\bfmpy(\.\w+)*\._\w+"):
+            bad += [f"{path.relative_to(ROOT)}: {m.group(0)}" for m in re.finditer(pattern, text)]
+    assert bad == []

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
-from fmpy import calloc, extract, free, read_model_description
+from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
 STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
@@ -77,6 +77,21 @@ def start_up(call: Callable[..., Any], fmi_version: int, tolerance: float, start
     call("exitInitializationMode")
 
 
+def fmi2_callbacks(logger: Callable[..., None]) -> Any:
+    """FMI 2's callback struct with fmpy's allocator and a logger
+    (fmi2CallbackLogger's signature: env, instance, status, category,
+    message); the caller keeps it alive as long as the instance."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    return callbacks
+
+
 class CoSimInstance:
     """A Co-Simulation instance of the FMU at `path` (its FMI version read
     from its model description), reusable across runs (`reset`)."""
@@ -94,14 +109,9 @@ class CoSimInstance:
         ident = self.model_description.coSimulation.modelIdentifier
         guid = self.model_description.guid if self.fmi_version == 2 else self.model_description.instantiationToken
         if self.fmi_version == 2:
-            from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+            from fmpy.fmi2 import FMU2Slave
 
-            self._callbacks = fmi2CallbackFunctions()
-            self._logger = fmi2CallbackLoggerTYPE(self._log2)
-            self._callbacks.logger = self._logger
-            self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            self._callbacks = fmi2_callbacks(self._log2)
             self._fmu = FMU2Slave(guid=guid, unzipDirectory=self._unzipdir, modelIdentifier=ident,
                                   instanceName=instance_name)
             self._fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
@@ -114,6 +124,15 @@ class CoSimInstance:
             self._fmu.instantiate(loggingOn=False, earlyReturnAllowed=early_return_allowed, logMessage=self._log3)
             self._set_real, self._get_real = self._fmu.fmi3SetFloat64, self._fmu.fmi3GetFloat64
         self._dostep_out = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double())
+
+    def _binary(self) -> Path:
+        """The FMU's binary for this platform in the unzipped FMU (loaded
+        already: a second CDLL on it shares the handle)."""
+        import fmpy
+
+        platform = fmpy.platform if self.fmi_version == 2 else fmpy.platform_tuple
+        ident = self.model_description.coSimulation.modelIdentifier
+        return Path(self._unzipdir) / "binaries" / platform / (ident + fmpy.sharedLibraryExtension)
 
     # -- logging and calls ----------------------------------------------------
 
@@ -207,7 +226,7 @@ class CoSimInstance:
         handle on the loaded library, every argument a ctypes object made
         once): the Python work per step is a few constant operations, and
         nothing is copied or allocated.  FMUError as do_step."""
-        lib = ctypes.CDLL(self._fmu.dll._name, handle=self._fmu.dll._handle)  # no argtypes: no conversions
+        lib = ctypes.CDLL(str(self._binary()))  # the loaded library again, without fmpy's argtypes: no conversions
         v2 = self.fmi_version == 2
         names = ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal") if v2 else ("fmi3SetFloat64", "fmi3DoStep",
                                                                          "fmi3GetFloat64")

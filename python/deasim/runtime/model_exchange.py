@@ -77,18 +77,15 @@ def _instantiate(md: Any, unzipdir: str, fmi3: bool, log: list[tuple[int, str]])
                         instanceName="dea-me")
         fmu.instantiate(logMessage=lambda env, status, cat, msg: log.append((status, msg.decode(errors="replace"))))
         return fmu
-    from fmpy import calloc, free
-    from fmpy.fmi2 import (FMU2Model, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+    from fmpy.fmi2 import FMU2Model
+
+    from deasim.runtime.fmu import fmi2_callbacks
 
     fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=ident, instanceName="dea-me")
-    callbacks = fmi2CallbackFunctions()
-    fmu._deasim_logger = fmi2CallbackLoggerTYPE(
+    # kept on the instance for as long as it lives
+    fmu.deasim_callbacks = fmi2_callbacks(
         lambda env, inst, status, cat, msg: log.append((status, msg.decode(errors="replace"))))
-    callbacks.logger = fmu._deasim_logger
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    fmu.instantiate(callbacks=callbacks)
+    fmu.instantiate(callbacks=fmu.deasim_callbacks)
     return fmu
 
 
