@@ -64,6 +64,11 @@ foreach(lib ${sundials_libs})
   list(APPEND SUNDIALS_STATIC ${SUNDIALS_${lib}})
 endforeach()
 
+# The licence of the SUNDIALS the binaries link, packed into every FMU's
+# documentation/licenses/ beside ours: build.sh passes the one of the source
+# it built; Debian's copyright file otherwise.
+set(DEA_SUNDIALS_LICENSE "/usr/share/doc/libsundials-dev/copyright" CACHE FILEPATH "Licence of the linked SUNDIALS")
+
 # A cross build (DEA_CROSS) makes only the FMU binaries of its target, from
 # the interface tokens the native build generated (DEA_GENERATED_DIR); the
 # native build packs them (DEA_EXTRA_BINARIES) beside its own.
@@ -159,10 +164,12 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
   target_link_libraries(gen_${NAME} PRIVATE dea_physics dea_bindings)
   add_custom_command(
     OUTPUT ${gen_dir}/token.c ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
+           ${gen_dir}/index.html
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}/fmi2 ${gen_dir}/fmi3
     COMMAND gen_${NAME} token ${gen_dir}/token.c
     COMMAND gen_${NAME} fmi2 ${gen_dir}/fmi2/modelDescription.xml
     COMMAND gen_${NAME} fmi3 ${gen_dir}/fmi3/modelDescription.xml
+    COMMAND gen_${NAME} html ${gen_dir}/index.html
     DEPENDS gen_${NAME}
     COMMENT "Generating the interface of ${NAME}")
   add_custom_target(${NAME}_generated DEPENDS ${gen_dir}/token.c)
@@ -208,14 +215,22 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${dir2} ${dir3}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${dir2}/binaries/linux64 ${dir3}/binaries/x86_64-linux
     ${extra_commands}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${dir2}/documentation/licenses ${dir3}/documentation/licenses
+    COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/index.html ${dir2}/documentation/index.html
+    COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/index.html ${dir3}/documentation/index.html
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_SOURCE_DIR}/LICENSE ${dir2}/documentation/licenses/LICENSE.txt
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_SOURCE_DIR}/LICENSE ${dir3}/documentation/licenses/LICENSE.txt
+    COMMAND ${CMAKE_COMMAND} -E copy ${DEA_SUNDIALS_LICENSE} ${dir2}/documentation/licenses/SUNDIALS-LICENSE.txt
+    COMMAND ${CMAKE_COMMAND} -E copy ${DEA_SUNDIALS_LICENSE} ${dir3}/documentation/licenses/SUNDIALS-LICENSE.txt
     COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/fmi2/modelDescription.xml ${dir2}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy ${gen_dir}/fmi3/modelDescription.xml ${dir3}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi2> ${dir2}/binaries/linux64/${NAME}.so
     COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${dir3}/binaries/x86_64-linux/${NAME}.so
     COMMAND ${CMAKE_COMMAND} -E rm -f ${fmu2} ${fmu3}
-    COMMAND ${CMAKE_COMMAND} -E chdir ${dir2} ${CMAKE_COMMAND} -E tar cf ${fmu2} --format=zip modelDescription.xml binaries
-    COMMAND ${CMAKE_COMMAND} -E chdir ${dir3} ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries
+    COMMAND ${CMAKE_COMMAND} -E chdir ${dir2} ${CMAKE_COMMAND} -E tar cf ${fmu2} --format=zip modelDescription.xml binaries documentation
+    COMMAND ${CMAKE_COMMAND} -E chdir ${dir3} ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries documentation
     DEPENDS ${NAME}_fmi2 ${NAME}_fmi3 ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
+            ${gen_dir}/index.html ${CMAKE_SOURCE_DIR}/LICENSE ${DEA_SUNDIALS_LICENSE}
             ${extra_depends}
     COMMENT "Packing ${NAME}.fmu and ${NAME}-fmi3.fmu")
   add_custom_target(${NAME}_fmus ALL DEPENDS ${fmu2} ${fmu3})

@@ -6,6 +6,7 @@
  *   gen_model_description token OUT.c    the interface token as C (INST_TOKEN)
  *   gen_model_description fmi2 OUT.xml   FMI 2.0, Co-Simulation and Model Exchange
  *   gen_model_description fmi3 OUT.xml   FMI 3.0, Co-Simulation and Model Exchange
+ *   gen_model_description html OUT.html  documentation/index.html of both FMU files
  *
  * The token is a hash of what a tool can rely on: every variable's
  * reference, name, type, causality, variability, unit, start, range and
@@ -443,10 +444,49 @@ static int write_fmi3(FILE *f, const char *tok)
     return 0;
 }
 
+/* documentation/index.html (FMI 2.0.4 2.2.10 and FMI 3.0 2.5: the FMU's
+ * documentation, index.html its entry point): every variable of the table. */
+static int write_html(FILE *f, const char *tok)
+{
+    fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>", f);
+    put_escaped(f, MODEL_NAME);
+    fputs("</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
+          "td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}</style></head><body>\n<h1>", f);
+    put_escaped(f, MODEL_NAME);
+    fprintf(f, " %s</h1>\n<p>", MODEL_VERSION);
+    put_escaped(f, MODEL_DESCRIPTION);
+    fprintf(f, "</p>\n<p>Instantiation token (FMI 2 GUID) %s. Licences: <a href=\"licenses/\">licenses/</a>."
+               " Default experiment: %g to %g s, step %g s, tolerance %g.</p>\n",
+            tok, MODEL_DEFAULT_START, MODEL_DEFAULT_STOP, MODEL_DEFAULT_STEP, MODEL_DEFAULT_TOLERANCE);
+    fputs("<table>\n<tr><th>value reference</th><th>name</th><th>causality</th><th>variability</th>"
+          "<th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n", f);
+    static const char *const TYPES[] = {"Real", "Integer", "Boolean"};
+    for (size_t i = 0; i < NVARS; ++i) {
+        const VarInfo *v = &VARS[i];
+        fprintf(f, "<tr><td>%u</td><td>", v->vr);
+        put_escaped(f, v->name);
+        fprintf(f, "</td><td>%s</td><td>%s</td><td>%s</td><td>", causality(v), variability(v), TYPES[v->type]);
+        put_escaped(f, v->unit);
+        if (v->causality == VC_INPUT || v->causality == VC_PARAMETER) fprintf(f, "</td><td>%.17g</td><td>", v->start);
+        else fputs("</td><td></td><td>", f);
+        put_escaped(f, v->description);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n<h2>Log categories</h2>\n<ul>\n", f);
+    for (size_t i = 0; i < NLOGS; ++i) {
+        fprintf(f, "<li><code>%s</code>: ", LOGS[i].name);
+        put_escaped(f, LOGS[i].description);
+        fputs("</li>\n", f);
+    }
+    fputs("</ul>\n</body></html>\n", f);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc != 3 || (strcmp(argv[1], "token") && strcmp(argv[1], "fmi2") && strcmp(argv[1], "fmi3"))) {
-        fprintf(stderr, "usage: %s token|fmi2|fmi3 OUTPUT\n", argv[0]);
+    if (argc != 3 || (strcmp(argv[1], "token") && strcmp(argv[1], "fmi2") && strcmp(argv[1], "fmi3") &&
+                      strcmp(argv[1], "html"))) {
+        fprintf(stderr, "usage: %s token|fmi2|fmi3|html OUTPUT\n", argv[0]);
         return 2;
     }
     for (size_t i = 1; i < NVARS; ++i)
@@ -475,7 +515,9 @@ int main(int argc, char **argv)
                    "#include \"instance.h\"\nconst char INST_TOKEN[] = \"%s\";\n", tok);
         rc = 0;
     } else {
-        rc = strcmp(argv[1], "fmi2") == 0 ? write_fmi2(f, tok) : write_fmi3(f, tok);
+        rc = strcmp(argv[1], "html") == 0   ? write_html(f, tok)
+             : strcmp(argv[1], "fmi2") == 0 ? write_fmi2(f, tok)
+                                            : write_fmi3(f, tok);
     }
     return fclose(f) == 0 ? rc : 1;
 }

@@ -150,3 +150,29 @@ def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_roo
         assert "V_B" not in deps[name]
     initial = [name_of[int(u.get("index"))] for u in xml_root.find("ModelStructure/InitialUnknowns")]
     assert [n for n in initial if n in outputs] == outputs
+
+
+@pytest.mark.parametrize("model", ["ConstantForceDEA", "ConstantForceDEA_Load", "LoadSpringDamper"])
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+def test_every_fmu_carries_its_documentation_and_licences(model, suffix):
+    """documentation/index.html, generated from the variable table, names
+    every variable of the model description; documentation/licenses/ holds
+    ours and SUNDIALS' (both BSD-3-Clause), whose code the binaries contain."""
+    import html
+    import zipfile
+
+    from fmpy import read_model_description
+
+    from deasim.runtime.resources import data_dir
+
+    path = data_dir() / f"{model}{suffix}.fmu"
+    md = read_model_description(str(path))
+    with zipfile.ZipFile(path) as z:
+        page = html.unescape(z.read("documentation/index.html").decode())
+        ours = z.read("documentation/licenses/LICENSE.txt").decode()
+        sundials = z.read("documentation/licenses/SUNDIALS-LICENSE.txt").decode()
+    for v in md.modelVariables:
+        if v.name != "time":
+            assert f"<td>{v.name}</td>" in page, v.name
+    assert "BSD 3-Clause" in ours or "Redistribution and use" in ours
+    assert "SUNDIALS" in sundials.upper() or "Lawrence Livermore" in sundials
