@@ -90,6 +90,36 @@ static InstStatus restart_solver(Instance *c, const char *fn, double t, const do
     return INST_OK;
 }
 
+/* What a completed step changes in the state, for putting it back when the
+ * step's end is refused. */
+typedef struct {
+    double y[MODEL_NSTATES];
+    ModelReference ref;
+    ModelTrajectory traj;
+    double time, last_successful_time, last_h, tau_out;
+    int restart_pending, mode;
+} StepStart;
+
+static StepStart step_start_of(const DynState *s)
+{
+    StepStart b;
+    memcpy(b.y, s->y, sizeof b.y);
+    b.ref = s->ref;
+    b.traj = s->traj;
+    b.time = s->time, b.last_successful_time = s->last_successful_time, b.last_h = s->last_h, b.tau_out = s->tau_out;
+    b.restart_pending = s->restart_pending, b.mode = s->mode;
+    return b;
+}
+
+static void restore_step_start(DynState *s, const StepStart *b)
+{
+    memcpy(s->y, b->y, sizeof s->y);
+    s->ref = b->ref;
+    s->traj = b->traj;
+    s->time = b->time, s->last_successful_time = b->last_successful_time, s->last_h = b->last_h, s->tau_out = b->tau_out;
+    s->restart_pending = b->restart_pending, s->mode = b->mode;
+}
+
 InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstStepResult *result)
 {
     DynState *s = &c->s;
@@ -220,28 +250,33 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
     const int early = root >= MODEL_NEVENT_ROOTS && t_reached < clock_end;
     /* the step's end is taken only if the state and every output are finite:
      * an overflow is the model leaving its domain, and the FMU stays at the
-     * step's start as for any other refused step */
-    DynState next = *s;
-    memcpy(next.y, y, sizeof y);
+     * step's start as for any other refused step.  The end is written into
+     * the state and put back as it was if refused (the rare case): a copy of
+     * what a step changes, not of the whole state twice */
+    const StepStart before = step_start_of(s);
+    memcpy(s->y, y, sizeof y);
     const ModelInputs at_end = model_inputs_at(&tr, t_reached);
-    next.ref = model_reference_at(&ref, &at_end);
-    next.restart_pending = restart_next;
-    next.time = early ? t + (t_reached - clock_start) : t_end;
-    next.last_successful_time = next.time;
-    next.traj = tr;
-    next.last_h = t_reached - clock_start;
-    next.tau_out = t_reached - tr.t0;
-    next.mode = MODE_STEP_COMPLETE;
+    s->ref = model_reference_at(&ref, &at_end);
+    s->restart_pending = restart_next;
+    s->time = early ? t + (t_reached - clock_start) : t_end;
+    s->last_successful_time = s->time;
+    s->traj = tr;
+    s->last_h = t_reached - clock_start;
+    s->tau_out = t_reached - tr.t0;
+    s->mode = MODE_STEP_COMPLETE;
     int bad = -1;
     for (int i = 0; i < MODEL_NSTATES; ++i)
         if (!isfinite(y[i]) && bad < 0) bad = i;
+    ModelOutputs out;
+    SolverCounters counters;
     if (bad >= 0) {
         snprintf(c->msg, sizeof c->msg, "the solver state %d = %g is not finite at the step's end", bad, y[bad]);
-    } else if (core_compute_outputs_checked(c, &next, &next.outputs, &next.counters, 1, c->msg, sizeof c->msg) == 0) {
+    } else if (core_compute_outputs_checked(c, s, &out, &counters, 1, c->msg, sizeof c->msg) == 0) {
         /* (the inputs at the end were checked with the step's interval) */
-        next.outputs_dirty = 0;
-        next.stale_warned = 0;
-        *s = next;
+        s->outputs = out;
+        s->counters = counters;
+        s->outputs_dirty = 0;
+        s->stale_warned = 0;
         if (early) {
             result->early_return = 1;
             LOG_EVENT(c, "t = %s s: early return, %s", TXT_NUM(s->time), model_root_name(root));
@@ -249,6 +284,7 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         result->last_successful_time = s->time;
         return core_check_warnings(c, s->time);
     }
+    restore_step_start(s, &before);
     s->restart_pending = 1;
     s->mode = MODE_STEP_FAILED;
     LOG_DISCARD(c, "%s from t = %s s with h = %s s refused: %s; the FMU stays at t = %s s", fn, TXT_NUM(s->time),
