@@ -97,8 +97,7 @@ static int solved_view(const Model *m, const double *y, double full[MODEL_NSTATE
 {
     int n_solved, n_quad;
     load_solved_states(m, &n_solved, &n_quad);
-    memset(full, 0, sizeof(double) * MODEL_NSTATES);
-    memcpy(full, y, sizeof(double) * (size_t)n_solved);
+    for (int i = 0; i < MODEL_NSTATES; ++i) full[i] = i < n_solved ? y[i] : 0.0;
     return n_solved;
 }
 
@@ -109,7 +108,7 @@ void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const
     double full[MODEL_NSTATES], rates[MODEL_NSTATES];
     const int n = solved_view(m, y, full);
     load_rates(m, &tr->in, ref, full, rates);
-    memcpy(ydot, rates, sizeof(double) * (size_t)n);
+    for (int i = 0; i < n; ++i) ydot[i] = rates[i];
 }
 
 void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,

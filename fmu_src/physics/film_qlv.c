@@ -72,14 +72,26 @@ OgdenPrestretched ogden_prestretch(const OgdenParams *p, double lambda_p)
 /* lambda^alpha_k, and whether its reciprocal is representable: then
  * (lambda lambda_p)^-alpha_k = lambda_p^-alpha_k / lambda^alpha_k, one
  * exponential for both powers of the term. */
-static int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
+static inline int ogden_powers_n(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS], int n)
 {
     int ok = 1;
-    for (int k = 0; k < o->law.n; ++k) {
+    for (int k = 0; k < n; ++k) {
         power[k] = exp(o->law.alpha[k] * ln_l);
         ok &= power[k] >= DBL_MIN && power[k] <= DBL_MAX && o->compression[k] <= DBL_MAX;
     }
     return ok;
+}
+
+/* The loops of the hot functions take the seed's two terms as a constant
+ * (unrolled by the compiler), any other count as it is: one formula, and
+ * the default film pays nothing for the terms it does not use. */
+#define WITH_TERMS(n, call) ((n) == 2 ? call(2) : call(n))
+
+static int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
+{
+#define POWERS(n) ogden_powers_n(o, ln_l, power, n)
+    return WITH_TERMS(o->law.n, POWERS);
+#undef POWERS
 }
 
 /* lambda_3^alpha_k from lambda^alpha_k: lambda_p^-a / lambda^a in pure
@@ -102,14 +114,21 @@ static int ogden_thickness_powers(const OgdenPrestretched *o, const double power
     return ok;
 }
 
+static inline double pure_shear_stress(const OgdenPrestretched *o, const double power[OGDEN_MAX_TERMS], int n)
+{
+    double s = 0.0;
+    for (int k = 0; k < n; ++k) s += o->law.mu[k] * (power[k] - o->compression[k] / power[k]);
+    return s;
+}
+
 double ogden_stress_at(const OgdenPrestretched *o, double lambda)
 {
     if (o->mode == DEFORMATION_PURE_SHEAR) { /* the actuator's film: its arithmetic kept as it was */
         double power[OGDEN_MAX_TERMS];
         if (!ogden_powers(o, log(lambda), power)) return ogden_stress(&o->law, lambda, o->lambda_p);
-        double s = 0.0;
-        for (int k = 0; k < o->law.n; ++k) s += o->law.mu[k] * (power[k] - o->compression[k] / power[k]);
-        return s;
+#define SHEAR_STRESS(n) pure_shear_stress(o, power, n)
+        return WITH_TERMS(o->law.n, SHEAR_STRESS);
+#undef SHEAR_STRESS
     }
     double power[OGDEN_MAX_TERMS] = {0.0}, thick[OGDEN_MAX_TERMS];
     if (!ogden_powers(o, log(lambda), power) || !ogden_thickness_powers(o, power, thick))
@@ -161,10 +180,17 @@ double prony_relaxation(const PronyParams *p, double t)
     return g;
 }
 
+static inline void history_rates_n(const PronyParams *p, double sigma_e, const double *h, double *dh, int n)
+{
+    for (int i = 0; i < n; ++i) dh[i] = -p->nu[i] * (p->c[i] * sigma_e + h[i]);
+}
+
 void qlv_history_rates(const PronyParams *p, double sigma_e, const double *h,
                        double *dh)
 {
-    for (int i = 0; i < p->n; ++i) dh[i] = -p->nu[i] * (p->c[i] * sigma_e + h[i]);
+#define RATES(n) history_rates_n(p, sigma_e, h, dh, n)
+    WITH_TERMS(p->n, RATES);
+#undef RATES
 }
 
 void qlv_relaxed_history(const PronyParams *p, double sigma_e, double *h)
@@ -172,11 +198,18 @@ void qlv_relaxed_history(const PronyParams *p, double sigma_e, double *h)
     for (int i = 0; i < p->n; ++i) h[i] = -p->c[i] * sigma_e;
 }
 
-double qlv_stress(const PronyParams *p, double sigma_e, const double *h)
+static inline double stress_n(double sigma_e, const double *h, int n)
 {
     double s = sigma_e;
-    for (int i = 0; i < p->n; ++i) s += h[i];
+    for (int i = 0; i < n; ++i) s += h[i];
     return s;
+}
+
+double qlv_stress(const PronyParams *p, double sigma_e, const double *h)
+{
+#define STRESS(n) stress_n(sigma_e, h, n)
+    return WITH_TERMS(p->n, STRESS);
+#undef STRESS
 }
 
 void qlv_history_advance_with(const PronyParams *p, const double *decay, double sigma_from, double sigma_to,
