@@ -280,7 +280,9 @@ def test_the_seeds_law_fits_the_eight_relaxation_tests(vhb_fit):
 
 @pytest.fixture(scope="module")
 def vhb_fit_r4():
-    return identify(vhb_tests(RELAXATION), ogden=2, prony=4)
+    # the first two starts, one of each sign pattern: the four reach two optima (costs
+    # 0.002553 and 0.002567), the first start the better (measured with all four)
+    return identify(vhb_tests(RELAXATION), ogden=2, prony=4, max_starts=2)
 
 
 def test_more_prony_terms_fit_better_and_stay_determined(vhb_fit, vhb_fit_r4):

@@ -312,7 +312,7 @@ def thickness_stretch_range(tests: Sequence[SpecimenTest]) -> tuple[float, float
 def identify(tests: Sequence[SpecimenTest], ogden: int = 2, prony: int = 2,
              progress: Callable[[int, int], None] | None = None,
              operating_stretch: tuple[float, float] | None = None,
-             operating_prestretch: float = 3.0) -> Identification:
+             operating_prestretch: float = 3.0, max_starts: int | None = None) -> Identification:
     """Fits the law with `ogden` and `prony` terms to all tests jointly.
     With the actuator's operating stretch range (pure shear at
     `operating_prestretch`), warns where the fitted law is not stable there
@@ -325,7 +325,7 @@ def identify(tests: Sequence[SpecimenTest], ogden: int = 2, prony: int = 2,
     if not tests:
         raise ValueError("no test to fit")
     samples = [fit_samples(t.data) for t in tests]
-    candidates = starts(ogden, prony, tests)
+    candidates = starts(ogden, prony, tests)[:max_starts]
     results: list[StartResult] = []
     for k, (terms, start) in enumerate(candidates):
         results.append(_fit_one(terms, start, tests, samples))
