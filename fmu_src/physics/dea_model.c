@@ -52,7 +52,10 @@ void dea_solved_states(const DeaModel *m, int *n_solved, int *n_quad)
     *n_quad = m->all_solved ? 0 : DEA_NQUAD;
 }
 
-int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
+/* The film's law and deformation hold together: sum c_i <= 1 (eq. 14), a
+ * stable elastic response (eq. 13), a prestretch and a frame only for the
+ * seed's pure shear.  0, or -1 with the message. */
+static int check_film_law(const DeaParams *p, char *msg, size_t msg_len)
 {
     const int extra_terms = p->prony.c3 != 0.0 || p->prony.c4 != 0.0;
     const double c_sum = p->prony.c1 + p->prony.c2 + p->prony.c3 + p->prony.c4;
@@ -95,6 +98,13 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
                  p->film.deformation);
         return -1;
     }
+    return 0;
+}
+
+/* The subsystems' structs from the parameters (their checks passed). */
+static void assemble(const DeaParams *p, DeaModel *m)
+{
+    const Deformation mode = (Deformation)p->film.deformation;
     m->geom = (FilmGeometry){p->film.x_ref, p->film.y_ref, p->film.z_ref, p->film.lambda_p,
                              VACUUM_PERMITTIVITY * p->film.eps_r, mode};
     m->cap_k = film_capacitance_exponent(&m->geom);
@@ -121,6 +131,12 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
     m->g = p->g;
     m->E_breakdown = p->film.E_breakdown;
 
+}
+
+int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len)
+{
+    if (check_film_law(p, msg, msg_len) != 0) return -1;
+    assemble(p, m);
     /* eq. (6): the Maxwell stress eps E^2 must stay representable up to the
      * breakdown field, the largest field the film is meant to carry */
     const double ln_limit = log(DEA_MAGNITUDE_LIMIT);
