@@ -100,7 +100,7 @@ target_link_libraries(dea_solver PUBLIC dea_physics ${SUNDIALS_STATIC} m)
 # The film's physics as a shared library for the Python harness (libdeafilm,
 # shipped in the wheel): the specimen of a lab test and the elastic law,
 # from the same sources as the FMUs.
-add_library(deafilm SHARED fmu_src/library/deafilm.c)
+add_library(deafilm SHARED fmu_src/library/deafilm.c fmu_src/library/step_loop.c)
 target_include_directories(deafilm PUBLIC fmu_src/library)
 target_link_libraries(deafilm PRIVATE dea_physics)
 set_target_properties(deafilm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}

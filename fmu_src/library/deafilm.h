@@ -12,10 +12,20 @@
 #define DEAFILM_API __declspec(dllexport)
 #else
 #define DEAFILM_API __attribute__((visibility("default")))
+/* deasim's step loop (step_loop.c): n_steps Co-Simulation steps of an FMI
+ * 2 (fmi_version 2: fmi2SetReal, fmi2DoStep, fmi2GetReal) or FMI 3 instance
+ * (fmi3SetFloat64, fmi3DoStep, fmi3GetFloat64), inputs and outputs row-major
+ * (n_in and n_out per row).  Returns the steps done; at a call that returns
+ * more than a warning, its status and which call (0 set, 1 step, 2 get). */
+DEAFILM_API size_t deasim_step_loop(int fmi_version, void *set, void *step, void *get, void *component,
+                                    const unsigned *in_vr, size_t n_in, const unsigned *out_vr, size_t n_out,
+                                    size_t n_steps, const double *ts, const double *hs, const double *inputs,
+                                    double *outputs, int *status, int *which);
+
 #endif
 
 /* Raised when a signature changes; the harness refuses another version. */
-#define DEAFILM_ABI_VERSION 2
+#define DEAFILM_ABI_VERSION 3
 
 DEAFILM_API int deafilm_abi_version(void);
 /* The largest term counts the law takes. */
@@ -38,5 +48,15 @@ DEAFILM_API int deafilm_specimen_run(int mode, double gauge_length, double area,
 DEAFILM_API int deafilm_elastic(int mode, double lambda_p, int n_ogden, const double *mu, const double *alpha,
                                 size_t n, const double *lambda, double *sigma, double *stiffness, char *msg,
                                 size_t msg_len);
+
+/* deasim's step loop (step_loop.c): n_steps Co-Simulation steps of an FMI
+ * 2 (fmi_version 2: fmi2SetReal, fmi2DoStep, fmi2GetReal) or FMI 3 instance
+ * (fmi3SetFloat64, fmi3DoStep, fmi3GetFloat64), inputs and outputs row-major
+ * (n_in and n_out per row).  Returns the steps done; at a call that returns
+ * more than a warning, its status and which call (0 set, 1 step, 2 get). */
+DEAFILM_API size_t deasim_step_loop(int fmi_version, void *set, void *step, void *get, void *component,
+                                    const unsigned *in_vr, size_t n_in, const unsigned *out_vr, size_t n_out,
+                                    size_t n_steps, const double *ts, const double *hs, const double *inputs,
+                                    double *outputs, int *status, int *which);
 
 #endif

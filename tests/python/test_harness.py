@@ -181,3 +181,28 @@ def test_reference_comparison_catches_a_change(act):
     ref["thrust"]["F_a"] = ref["thrust"]["F_a"] * (1 + 1e-5)
     problems = compare(out, ref)
     assert len(problems) == 1 and "F_a" in problems[0] and "of its range" in problems[0]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_the_c_step_loop_gives_the_python_loops_results_bit_for_bit(monkeypatch, fmi):
+    """Actuator.run's steps in libdeafilm's C loop (deasim_step_loop) and in
+    the Python loop: the same calls with the same values, the same bits; and
+    a refused step raises the same error in both."""
+    import deasim.runtime.fmu as fmu_module
+    from deasim import Actuator, FMUError
+    from deasim.experiments.scenarios import work_cycle_profiles
+
+    assert fmu_module.native_step_loop() is not None  # the wheel's library is there
+    motion, volts, _ = work_cycle_profiles()
+    results = {}
+    for native in (True, False):
+        if not native:
+            monkeypatch.setattr(fmu_module, "native_step_loop", lambda: None)
+        with Actuator(fmi=fmi) as act:
+            res = act.run(motion, volts, dt=1e-3)
+            results[native] = np.column_stack([res[k] for k in res.names])
+            with pytest.raises(FMUError) as refused:
+                act.run(MotionProfile(0.014).ramp(0.2, 0.5), VoltageProfile(0.0), dt=1e-3)
+            results[(native, "error")] = str(refused.value)
+    assert results[True].shape == results[False].shape and np.array_equal(results[True], results[False])
+    assert results[(True, "error")] == results[(False, "error")]

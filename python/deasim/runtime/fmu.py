@@ -77,6 +77,17 @@ def start_up(call: Callable[..., Any], fmi_version: int, tolerance: float, start
     call("exitInitializationMode")
 
 
+def native_step_loop() -> Any:
+    """libdeafilm's deasim_step_loop, or None where the library is missing
+    (the Python loop then runs, with the same calls and results)."""
+    try:
+        from deasim.runtime.native import library
+
+        return library().deasim_step_loop
+    except Exception:  # noqa: BLE001 (a missing or foreign library: the Python loop)
+        return None
+
+
 def fmi2_callbacks(logger: Callable[..., None]) -> Any:
     """FMI 2's callback struct with fmpy's allocator and a logger
     (fmi2CallbackLogger's signature: env, instance, status, category,
@@ -243,6 +254,29 @@ class CoSimInstance:
             step_args = (component, t_c, h_c, ctypes.c_bool(True), *(ctypes.byref(v) for v in self._dostep_out))
         messages = self.messages
         errors_since = self.errors_since
+        native = native_step_loop()
+        if native is not None:
+            addr = [ctypes.cast(f, ctypes.c_void_p) for f in (c_set, c_step, c_get)]
+            status, which = ctypes.c_int(), ctypes.c_int()
+
+            def run_native(ts: Sequence[float], hs: Sequence[float], inputs: Any, outputs: Any) -> None:
+                inputs = np.ascontiguousarray(inputs, dtype=np.float64)
+                direct = outputs.dtype == np.float64 and outputs.flags.c_contiguous
+                target = outputs if direct else np.empty(outputs.shape)
+                t_arr = np.ascontiguousarray(ts, dtype=np.float64)
+                h_arr = np.ascontiguousarray(hs, dtype=np.float64)
+                assert inputs.shape == (h_arr.size, n_in) and target.shape == (h_arr.size, n_out)
+                mark = len(messages)
+                done = native(self.fmi_version, addr[0], addr[1], addr[2], component, ctypes.cast(in_vr, ctypes.c_void_p),
+                              n_in, ctypes.cast(out_vr, ctypes.c_void_p), n_out, h_arr.size, t_arr.ctypes.data,
+                              h_arr.ctypes.data, inputs.ctypes.data, target.ctypes.data, ctypes.byref(status),
+                              ctypes.byref(which))
+                if done < h_arr.size:
+                    raise FMUError(names[which.value], status.value, errors_since(mark)[-3:])
+                if not direct:
+                    outputs[...] = target
+
+            return run_native
 
         def run(ts: Sequence[float], hs: Sequence[float], inputs: Any, outputs: Any) -> None:
             inputs = np.ascontiguousarray(inputs, dtype=np.float64)
