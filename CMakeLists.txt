@@ -125,6 +125,11 @@ endif()
 # linked in so that the DLL needs nothing beyond the system's).
 set(DEA_CORE_SOURCES fmu_src/core/log.c fmu_src/core/table.c fmu_src/core/instance.c fmu_src/core/outputs.c fmu_src/core/variables.c fmu_src/core/cs_step.c
   fmu_src/core/model_exchange.c fmu_src/core/partials.c fmu_src/core/fmu_state.c)
+# Link-time optimisation across the core, the binding, the physics and the
+# driver (calls between the units inlined; the arithmetic, IEEE without
+# contraction, is unchanged)
+include(CheckIPOSupported)
+check_ipo_supported(RESULT DEA_IPO OUTPUT ipo_why LANGUAGES C)
 function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
   add_library(${NAME}_core STATIC ${DEA_CORE_SOURCES} ${BINDING_SOURCE} ${gen_dir}/token.c)
   target_compile_definitions(${NAME}_core PUBLIC MODEL_BINDING="${BINDING_HEADER}")
@@ -138,6 +143,10 @@ function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
                           RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmi${v})
     target_include_directories(${lib} PRIVATE ${FMI_HEADERS_DIR})
     target_link_libraries(${lib} PRIVATE ${NAME}_core)
+    if(DEA_IPO AND NOT DEA_SANITIZE)
+      set_target_properties(${lib} ${NAME}_core dea_physics dea_solver dea_bindings PROPERTIES
+                            INTERPROCEDURAL_OPTIMIZATION ON)
+    endif()
     if(WIN32)
       target_link_options(${lib} PRIVATE -static-libgcc -Wl,--no-undefined)
     else()
