@@ -97,7 +97,10 @@ static int solved_view(const Model *m, const double *y, double full[MODEL_NSTATE
 {
     int n_solved, n_quad;
     load_solved_states(m, &n_solved, &n_quad);
-    for (int i = 0; i < MODEL_NSTATES; ++i) full[i] = i < n_solved ? y[i] : 0.0;
+    /* copies of constant sizes (inlined): the seed's film, or every state */
+    memset(full, 0, sizeof(double) * MODEL_NSTATES);
+    if (n_solved == LOAD_NSOLVED) memcpy(full, y, sizeof(double) * LOAD_NSOLVED);
+    else memcpy(full, y, sizeof(double) * MODEL_NSTATES);
     return n_solved;
 }
 

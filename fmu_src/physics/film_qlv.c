@@ -87,11 +87,9 @@ static inline int ogden_powers_n(const OgdenPrestretched *o, double ln_l, double
  * the default film pays nothing for the terms it does not use. */
 #define WITH_TERMS(n, call) ((n) == 2 ? call(2) : call(n))
 
-static int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
+static inline int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
 {
-#define POWERS(n) ogden_powers_n(o, ln_l, power, n)
-    return WITH_TERMS(o->law.n, POWERS);
-#undef POWERS
+    return ogden_powers_n(o, ln_l, power, o->law.n);
 }
 
 /* lambda_3^alpha_k from lambda^alpha_k: lambda_p^-a / lambda^a in pure
