@@ -479,6 +479,11 @@ void dea_energy_rates(const DeaModel *m, const DeaTrajectory *tr, double t, cons
  * (0 for branches the film does not have). */
 static void history_rates(const DeaModel *m, double sigma_e, const double *y, double ydot[DEA_NSTATES])
 {
+    if (m->prony.n <= 2) { /* the seed's film: its two states adjacent, read and written in place */
+        qlv_history_rates(&m->prony, sigma_e, &y[ST_H1], &ydot[ST_H1]);
+        ydot[ST_H3] = ydot[ST_H4] = 0.0;
+        return;
+    }
     double h[DEA_PRONY_TERMS], dh[DEA_PRONY_TERMS] = {0.0};
     qlv_history_rates(&m->prony, sigma_e, histories(m, y, h), dh);
     for (int i = 0; i < DEA_PRONY_TERMS; ++i) ydot[DEA_HISTORY_STATE[i]] = dh[i];

@@ -87,9 +87,17 @@ static inline int ogden_powers_n(const OgdenPrestretched *o, double ln_l, double
  * the default film pays nothing for the terms it does not use. */
 #define WITH_TERMS(n, call) ((n) == 2 ? call(2) : call(n))
 
-static inline int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
+#if defined(__GNUC__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
+static ALWAYS_INLINE int ogden_powers(const OgdenPrestretched *o, double ln_l, double power[OGDEN_MAX_TERMS])
 {
-    return ogden_powers_n(o, ln_l, power, o->law.n);
+#define POWERS(n) ogden_powers_n(o, ln_l, power, n)
+    return WITH_TERMS(o->law.n, POWERS);
+#undef POWERS
 }
 
 /* lambda_3^alpha_k from lambda^alpha_k: lambda_p^-a / lambda^a in pure
