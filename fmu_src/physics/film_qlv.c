@@ -8,52 +8,40 @@ double deformation_thinning(Deformation mode)
     return mode == DEFORMATION_UNIAXIAL ? 0.5 : mode == DEFORMATION_EQUIBIAXIAL ? 2.0 : 1.0;
 }
 
-double ogden_stress(const OgdenParams *p, double lambda, double lambda_p)
-{
-    /* lambda^a and (lambda lambda_p)^-a through one logarithm each: the RHS
-     * evaluates this at every solver iteration */
-    const double ln_l = log(lambda), ln_llp = ln_l + log(lambda_p);
-    double s = 0.0;
-    for (int k = 0; k < p->n; ++k) {
-        const double a = p->alpha[k];
-        s += p->mu[k] * (exp(a * ln_l) - exp(-a * ln_llp));
-    }
-    return s;
-}
-
-double ogden_stiffness(const OgdenParams *p, double lambda, double lambda_p)
-{
-    double k_e = 0.0;
-    for (int k = 0; k < p->n; ++k) {
-        const double a = p->alpha[k];
-        k_e += p->mu[k] * a * (pow(lambda, a - 1.0) + pow(lambda_p, -a) * pow(lambda, -a - 1.0));
-    }
-    return k_e;
-}
-
 double ogden_stress_in(const OgdenParams *p, Deformation mode, double lambda, double lambda_p)
 {
-    if (mode == DEFORMATION_PURE_SHEAR) return ogden_stress(p, lambda, lambda_p);
-    /* lambda_3 = lambda^-b: sum mu (lambda^a - lambda^(-b a)) */
+    /* lambda^a and lambda_3^a = (lambda^b lambda_p)^-a through one logarithm
+     * each (lambda_p = 1 off pure shear, where b = 1) */
     const double b = deformation_thinning(mode), ln_l = log(lambda);
+    const double ln_3 = b * ln_l + (mode == DEFORMATION_PURE_SHEAR ? log(lambda_p) : 0.0);
     double s = 0.0;
     for (int k = 0; k < p->n; ++k) {
         const double a = p->alpha[k];
-        s += p->mu[k] * (exp(a * ln_l) - exp(-a * b * ln_l));
+        s += p->mu[k] * (exp(a * ln_l) - exp(-a * ln_3));
     }
     return s;
 }
 
 double ogden_stiffness_in(const OgdenParams *p, Deformation mode, double lambda, double lambda_p)
 {
-    if (mode == DEFORMATION_PURE_SHEAR) return ogden_stiffness(p, lambda, lambda_p);
-    const double b = deformation_thinning(mode), ln_l = log(lambda);
+    /* d/dlambda [lambda^a - lambda_p^-a lambda^(-b a)] */
+    const double b = deformation_thinning(mode), lp = mode == DEFORMATION_PURE_SHEAR ? lambda_p : 1.0;
     double k_e = 0.0;
     for (int k = 0; k < p->n; ++k) {
         const double a = p->alpha[k];
-        k_e += p->mu[k] * a * (exp(a * ln_l) + b * exp(-a * b * ln_l));
+        k_e += p->mu[k] * a * (pow(lambda, a - 1.0) + b * pow(lp, -a) * pow(lambda, -a * b - 1.0));
     }
-    return k_e / lambda;
+    return k_e;
+}
+
+double ogden_stress(const OgdenParams *p, double lambda, double lambda_p)
+{
+    return ogden_stress_in(p, DEFORMATION_PURE_SHEAR, lambda, lambda_p);
+}
+
+double ogden_stiffness(const OgdenParams *p, double lambda, double lambda_p)
+{
+    return ogden_stiffness_in(p, DEFORMATION_PURE_SHEAR, lambda, lambda_p);
 }
 
 OgdenPrestretched ogden_in(const OgdenParams *p, Deformation mode, double lambda_p)

@@ -70,7 +70,7 @@ double ogden_stiffness_at(const OgdenPrestretched *o, double lambda);
 double ogden_stress(const OgdenParams *p, double lambda, double lambda_p);
 /* K_e = d sigma_e / d lambda (eq. 17). */
 double ogden_stiffness(const OgdenParams *p, double lambda, double lambda_p);
-/* The same in any deformation, by logarithms (no cached powers). */
+/* The same in any deformation (no cached powers: the fallback of the *_at forms). */
 double ogden_stress_in(const OgdenParams *p, Deformation mode, double lambda, double lambda_p);
 double ogden_stiffness_in(const OgdenParams *p, Deformation mode, double lambda, double lambda_p);
 /* sum |mu_k|: the scale of the elastic stresses (eq. 13). */

@@ -255,52 +255,46 @@ class CoSimInstance:
         messages = self.messages
         errors_since = self.errors_since
         native = native_step_loop()
-        if native is not None:
+        if native is not None:  # the rows stepped in C (libdeafilm's deasim_step_loop)
             addr = [ctypes.cast(f, ctypes.c_void_p) for f in (c_set, c_step, c_get)]
             status, which = ctypes.c_int(), ctypes.c_int()
 
-            def run_native(ts: Sequence[float], hs: Sequence[float], inputs: Any, outputs: Any) -> None:
-                inputs = np.ascontiguousarray(inputs, dtype=np.float64)
-                direct = outputs.dtype == np.float64 and outputs.flags.c_contiguous
-                target = outputs if direct else np.empty(outputs.shape)
+            def steps(ts: Sequence[float], hs: Sequence[float], inputs: Any, target: Any, mark: int) -> None:
                 t_arr = np.ascontiguousarray(ts, dtype=np.float64)
                 h_arr = np.ascontiguousarray(hs, dtype=np.float64)
-                assert inputs.shape == (h_arr.size, n_in) and target.shape == (h_arr.size, n_out)
-                mark = len(messages)
                 done = native(self.fmi_version, addr[0], addr[1], addr[2], component, ctypes.cast(in_vr, ctypes.c_void_p),
                               n_in, ctypes.cast(out_vr, ctypes.c_void_p), n_out, h_arr.size, t_arr.ctypes.data,
                               h_arr.ctypes.data, inputs.ctypes.data, target.ctypes.data, ctypes.byref(status),
                               ctypes.byref(which))
                 if done < h_arr.size:
                     raise FMUError(names[which.value], status.value, errors_since(mark)[-3:])
-                if not direct:
-                    outputs[...] = target
+        else:  # the same calls from Python
 
-            return run_native
+            def steps(ts: Sequence[float], hs: Sequence[float], inputs: Any, target: Any, mark: int) -> None:
+                in_base, out_base = inputs.ctypes.data, target.ctypes.data
+                in_row, out_row = 8 * n_in, 8 * n_out
+                for k in range(len(hs)):
+                    values = ctypes.c_void_p(in_base + k * in_row)
+                    status = c_set(component, in_vr, n_in_c, values) if v2 else c_set(component, in_vr, n_in_c,
+                                                                                    values, n_in_c)
+                    if status > 1:
+                        raise FMUError(names[0], status, errors_since(mark)[-3:])
+                    t_c.value, h_c.value = ts[k], hs[k]
+                    status = c_step(*step_args)
+                    if status > 1:
+                        raise FMUError(names[1], status, errors_since(mark)[-3:])
+                    values = ctypes.c_void_p(out_base + k * out_row)
+                    status = c_get(component, out_vr, n_out_c, values) if v2 else c_get(component, out_vr, n_out_c,
+                                                                                      values, n_out_c)
+                    if status > 1:
+                        raise FMUError(names[2], status, errors_since(mark)[-3:])
 
         def run(ts: Sequence[float], hs: Sequence[float], inputs: Any, outputs: Any) -> None:
             inputs = np.ascontiguousarray(inputs, dtype=np.float64)
             direct = outputs.dtype == np.float64 and outputs.flags.c_contiguous
             target = outputs if direct else np.empty(outputs.shape)
             assert inputs.shape == (len(hs), n_in) and target.shape == (len(hs), n_out)
-            in_base, out_base = inputs.ctypes.data, target.ctypes.data
-            in_row, out_row = 8 * n_in, 8 * n_out
-            mark = len(messages)
-            for k in range(len(hs)):
-                values = ctypes.c_void_p(in_base + k * in_row)
-                status = c_set(component, in_vr, n_in_c, values) if v2 else c_set(component, in_vr, n_in_c, values,
-                                                                                n_in_c)
-                if status > 1:
-                    raise FMUError(names[0], status, errors_since(mark)[-3:])
-                t_c.value, h_c.value = ts[k], hs[k]
-                status = c_step(*step_args)
-                if status > 1:
-                    raise FMUError(names[1], status, errors_since(mark)[-3:])
-                values = ctypes.c_void_p(out_base + k * out_row)
-                status = c_get(component, out_vr, n_out_c, values) if v2 else c_get(component, out_vr, n_out_c,
-                                                                                  values, n_out_c)
-                if status > 1:
-                    raise FMUError(names[2], status, errors_since(mark)[-3:])
+            steps(ts, hs, inputs, target, len(messages))
             if not direct:
                 outputs[...] = target
 
