@@ -408,6 +408,11 @@ static double elastic_stress(const DeaModel *m, double x)
     return ogden_stress_at(&m->ogden_film, film_stretch(&m->geom, x));
 }
 
+double dea_elastic_stress(const DeaModel *m, double x) { return elastic_stress(m, x); }
+
+static void outputs_at_stress(const DeaModel *m, double x, double a, double V_B, double sigma_e,
+                              const double y[DEA_NSTATES], const DeaChargeRef *ref, DeaOutputs *o);
+
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES])
 {
     /* the electrical steady state is a zero charge deficit */
@@ -518,6 +523,13 @@ void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const do
 void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
                  const DeaChargeRef *ref, DeaOutputs *o)
 {
+    outputs_at_stress(m, x, a, V_B, elastic_stress(m, x), y, ref, o);
+}
+
+/* dea_outputs with the elastic stress sigma_e(x) of eq. (13) given. */
+static void outputs_at_stress(const DeaModel *m, double x, double a, double V_B, double sigma_e,
+                              const double y[DEA_NSTATES], const DeaChargeRef *ref, DeaOutputs *o)
+{
     const double lambda = film_stretch(&m->geom, x);
     const double C_ref = film_capacitance(&m->geom, ref->x);
     o->lambda = lambda;
@@ -531,7 +543,7 @@ void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double
     o->W_es = film_electrostatic_energy(o->C_DE, o->q);
 
     double h[DEA_PRONY_TERMS];
-    o->sigma_ve = qlv_stress(&m->prony, elastic_stress(m, x), histories(m, y, h));
+    o->sigma_ve = qlv_stress(&m->prony, sigma_e, histories(m, y, h));
     o->F_ve = qlv_force(m->geom.z_ref, m->geom.y_ref, lambda, o->sigma_ve);
     o->F_em = film_maxwell_force(&m->geom, o->q, x);
     o->F_f = o->F_ve + o->F_em;
@@ -601,13 +613,19 @@ DeaPoint dea_point_on(const DeaTrajectory *tr, double t)
 
 void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double ydot[DEA_NSTATES])
 {
+    dea_rates_at_stress(m, p, elastic_stress(m, p->x), y, ydot);
+}
+
+void dea_rates_at_stress(const DeaModel *m, const DeaPoint *p, double sigma_e, const double y[DEA_NSTATES],
+                         double ydot[DEA_NSTATES])
+{
     /* the same operations as dea_rhs on a trajectory, plus the drive of a
      * V_B that differs from V_ref (zero on a trajectory) */
     const double C = film_capacitance(&m->geom, p->x);
     const double dC_dt = film_capacitance_dx(&m->geom, p->x) * p->v;
     ydot[ST_U] = film_deficit_rate(&m->circ, C, dC_dt, y[ST_U], p->V_ref);
     if (p->V_B != p->V_ref) ydot[ST_U] += (p->V_B - p->V_ref) / m->circ.R_E;
-    history_rates(m, elastic_stress(m, p->x), y, ydot);
+    history_rates(m, sigma_e, y, ydot);
     const double q = film_charge_from_deficit(&m->circ, y[ST_U], C, p->V_ref);
     const double V_DE = q / C;
     const double i_B = film_deficit_current(&m->circ, C, p->V_B, y[ST_U], C, p->V_ref);
@@ -690,8 +708,14 @@ void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA
 
 void dea_outputs_at(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputs *out)
 {
+    dea_outputs_at_stress(m, p, elastic_stress(m, p->x), y, out);
+}
+
+void dea_outputs_at_stress(const DeaModel *m, const DeaPoint *p, double sigma_e, const double y[DEA_NSTATES],
+                           DeaOutputs *out)
+{
     const DeaChargeRef ref = {p->x, p->V_ref};
-    dea_outputs(m, p->x, p->a, p->V_B, y, &ref, out);
+    outputs_at_stress(m, p->x, p->a, p->V_B, sigma_e, y, &ref, out);
 }
 
 void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputPartials *d)

@@ -220,6 +220,14 @@ DeaPoint dea_point_on(const DeaTrajectory *tr, double t);
 /* Rates of all DEA_NSTATES states at a point, u relative to (x, V_ref):
  * for a trajectory's point, the same numbers as dea_rhs. */
 void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double ydot[DEA_NSTATES]);
+/* The elastic stress sigma_e(x) of the film's stretch at position x (eq. 13),
+ * and the rates and outputs at a point with it given: a model that needs
+ * both at one point (load_model.c) computes the Ogden law once. */
+double dea_elastic_stress(const DeaModel *m, double x);
+void dea_rates_at_stress(const DeaModel *m, const DeaPoint *p, double sigma_e, const double y[DEA_NSTATES],
+                         double ydot[DEA_NSTATES]);
+void dea_outputs_at_stress(const DeaModel *m, const DeaPoint *p, double sigma_e, const double y[DEA_NSTATES],
+                           DeaOutputs *out);
 /* Partial derivatives of those rates: J[i][j] = d ydot_i / d y_j and
  * Jin[i][k] = d ydot_i / d input_k (IN_V_B ... IN_A). */
 void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES],

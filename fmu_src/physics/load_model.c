@@ -69,17 +69,17 @@ int load_model_build(const LoadParams *p, LoadModel *m, char *msg, size_t msg_le
     return 0;
 }
 
-void load_evaluate(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
-                   LoadEval *e)
+/* load_evaluate on the film's states yd (film_view of y). */
+static void evaluate_film(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
+                          const double yd[DEA_NSTATES], LoadEval *e)
 {
-    double yd[DEA_NSTATES];
-    film_view(y, yd);
     const double x = y[LS_X], v = y[LS_V];
     const DeaModel *f = &m->film;
     /* the film and the frame at a = -g: the frame's force is then its
      * springs' alone, F_s,static (the inertia term (a + g) vanishes) */
     e->point = (DeaPoint){x, v, -f->g, in->V_B, ref->V_ref};
-    dea_outputs_at(f, &e->point, yd, &e->film);
+    e->sigma_e = dea_elastic_stress(f, x);
+    dea_outputs_at_stress(f, &e->point, e->sigma_e, yd, &e->film);
     e->F_static = e->film.F_s;
     e->F_load = m->F0 - m->k * (x - m->x0) - m->c * v;
     e->F_free = in->F_ext + e->F_load - e->film.F_f - e->F_static - m->mass * f->g;
@@ -96,14 +96,23 @@ void load_evaluate(const LoadModel *m, const LoadInputs *in, const LoadRef *ref,
     e->film.F_a = e->film.F_f + e->film.F_s;
 }
 
+void load_evaluate(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
+                   LoadEval *e)
+{
+    double yd[DEA_NSTATES];
+    film_view(y, yd);
+    evaluate_film(m, in, ref, y, yd, e);
+}
+
 void load_rates(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
                 double ydot[LOAD_NSTATES])
 {
     LoadEval e;
-    load_evaluate(m, in, ref, y, &e);
     double yd[DEA_NSTATES], rd[DEA_NSTATES];
     film_view(y, yd);
-    dea_rates(&m->film, &e.point, yd, rd);
+    evaluate_film(m, in, ref, y, yd, &e);
+    /* the film's rates at the same point, its elastic stress computed once */
+    dea_rates_at_stress(&m->film, &e.point, e.sigma_e, yd, rd);
     for (int i = 0; i < DEA_NSTATES; ++i) ydot[FROM_FILM[i]] = rd[i];
     const double v = y[LS_V];
     const int free = ref->contact == CONTACT_NONE;

@@ -110,6 +110,7 @@ void load_initial_state(const LoadModel *m, const LoadInputs *in, double y[LOAD_
 /* Everything at one instant. */
 typedef struct {
     DeaPoint point;      /* the film's point: x, v, a, V_B, V_ref */
+    double sigma_e;      /* the film's elastic stress (eq. 13) */
     DeaOutputs film;     /* the film's and the frame's outputs there */
     double F_static;     /* frame spring force (0 without the frame) */
     double F_load;       /* load.F0 - load.k (x - x0) - load.c v */
