@@ -55,3 +55,19 @@ def test_the_slider_offset_study_runs_and_checks_itself_against_eq_38():
     check = float(re.search(r"e=0 check (\S+)", r.stdout).group(1))
     assert check < 1e-8, r.stdout
     assert "offset band" in r.stdout and "band check" in r.stdout, r.stdout
+
+
+def test_the_vhb_example_draws_the_readmes_figure_and_its_numbers(tmp_path):
+    """examples/vhb4910_actuator.py identifies the film from the committed
+    VHB 4910 tests and runs the work cycle with both films; the README quotes
+    its F_f at the stroke's end (262 N against the defaults' 10 N)."""
+    import re
+
+    png = tmp_path / "figure.png"
+    r = subprocess.run([sys.executable, str(EXAMPLES / "vhb4910_actuator.py"), "--out", str(png)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert png.stat().st_size > 10_000
+    peaks = [float(v) for v in re.findall(r"F_f up to ([-0-9.e+]+) N", r.stdout)]
+    assert len(peaks) == 2, r.stdout
+    assert round(peaks[0]) == 10 and round(peaks[1], -1) == 260, peaks
