@@ -89,7 +89,7 @@ set(DEA_EXTRA_BINARIES "" CACHE STRING "Cross-built binaries to pack: DIR;PLATFO
 # functions over plain structs, shared by every FMU.
 add_library(dea_physics STATIC
   fmu_src/physics/film_electrical.c fmu_src/physics/film_qlv.c fmu_src/physics/frame.c
-  fmu_src/physics/dea_model.c fmu_src/physics/load_model.c fmu_src/physics/film_specimen.c fmu_src/common/text.c)
+  fmu_src/physics/dea_model.c fmu_src/physics/dea_domain.c fmu_src/physics/load_model.c fmu_src/physics/film_specimen.c fmu_src/common/text.c)
 target_include_directories(dea_physics PUBLIC fmu_src/physics fmu_src/common)
 target_link_libraries(dea_physics PUBLIC m)
 

@@ -8,6 +8,8 @@
 
 #include "model_api.h"
 
+#include "dea_domain.h"
+
 static DeaTrajectory trajectory(const ModelTrajectory *tr)
 {
     return (DeaTrajectory){tr->t0, tr->in.x, tr->in.v, tr->in.a, tr->in.V_B};

@@ -8,6 +8,8 @@
 
 #include "model_api.h"
 
+#include "dea_domain.h"
+
 int model_build(const ModelParams *p, Model *m, char *msg, size_t len) { return load_model_build(p, m, msg, len); }
 
 ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)

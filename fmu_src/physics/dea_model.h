@@ -150,29 +150,6 @@ void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, d
  * Returns 0, or -1 with a message naming the parameters, their values and
  * the allowed range in msg. */
 int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len);
-/* The film's finite range: positions at which its thickness (eq. 1),
- * capacitance (eq. 2) and every power of its elastic stress (eq. 13) stay
- * within [1/DEA_MAGNITUDE_LIMIT, DEA_MAGNITUDE_LIMIT]; closed forms in the
- * logarithms of the parameters.  Empty (min > max) if there is none. */
-void dea_film_range(const DeaModel *m, double *x_min, double *x_max);
-/* Checks that the film stays finite over [x_lo, x_hi] ("what" says where the
- * range comes from); the message names the Ogden exponent and its allowed
- * range when a power of eq. (13) is what overflows. */
-int dea_film_range_check(const DeaModel *m, double x_lo, double x_hi, const char *what, char *msg,
-                         size_t msg_len);
-/* Checks that a position is inside the model's domain (x > 0, in the
- * frame's usable reach, in the film's finite range); returns 0, or -1 with a
- * message naming the allowed range, or the parameter that narrows it. */
-int dea_position_check(const DeaModel *m, double x, const char *what, char *msg, size_t msg_len);
-/* The largest |V_B| for which the Maxwell force (eq. 7), the source power
- * V_B^2 / R_E, the leakage V_B^2 / R_L and the electrostatic energy
- * C V_B^2 / 2 stay within
- * DEA_MAGNITUDE_LIMIT at positions up to x_max. */
-double dea_voltage_limit(const DeaModel *m, double x_max);
-/* |V_B| within that limit: 0, or -1 with a message giving the allowed range
- * "... V <where> <x_max> m" (where: "at x up to", for instance). */
-int dea_voltage_check(const DeaModel *m, double V_B, double x_max, const char *where, char *msg, size_t msg_len);
-
 /* How Co-Simulation's solver sees the states: the first n_solved are
  * CVODE's, the n_quad after them quadratures (DEA_NODE and DEA_NQUAD with
  * the seed's two Prony terms, all states and none with more). */

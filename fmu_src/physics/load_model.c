@@ -3,6 +3,8 @@
  * and the energy budget, on dea_model.c's film and frame. */
 #include "load_model.h"
 
+#include "dea_domain.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

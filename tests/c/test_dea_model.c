@@ -2,7 +2,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "dea_model.h"
+#include "dea_domain.h"
 #include "var_table.h"
 
 static DeaParams defaults(void)
