@@ -117,14 +117,16 @@ void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference 
 void model_solver_split(const Model *m, int *n_solved, int *n_quad) { dea_solved_states(m, n_solved, n_quad); }
 
 /* On a Co-Simulation step the deficit refers to the trajectory itself
- * (ref is where the step began, re-expressed by the core). */
+ * (ref is where the step began, re-expressed by the core): the rates at the
+ * trajectory's point, V_ref = V_B. */
 void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                       double *ydot)
 {
     (void)ref;
     const DeaTrajectory d = trajectory(tr);
-    if (m->all_solved) dea_rhs(m, &d, t, y, ydot);
-    else dea_rhs_states(m, &d, t, y, ydot);
+    const DeaPoint p = dea_point_on(&d, t);
+    if (m->all_solved) dea_rates(m, &p, y, ydot);
+    else dea_solved_rates(m, &p, y, ydot);
 }
 
 void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
@@ -132,19 +134,16 @@ void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, 
 {
     (void)ref;
     const DeaTrajectory d = trajectory(tr);
-    if (m->all_solved) { /* every state: dea_jacobian as it is */
-        double full[DEA_NSTATES][DEA_NSTATES];
-        dea_jacobian(m, &d, t, y, full);
-        memcpy(J, full, sizeof full);
-        return;
-    }
-    /* the solved block of dea_jacobian: the charge deficit and the two
-     * histories do not couple */
-    const double C = film_capacitance(&m->geom, dea_trajectory_position(&d, t));
-    for (int i = 0; i < DEA_NODE * DEA_NODE; ++i) J[i] = 0.0;
-    J[ST_U * DEA_NODE + ST_U] = film_charge_rate_dq(&m->circ, C);
-    J[ST_H1 * DEA_NODE + ST_H1] = -m->prony.nu[0];
-    J[ST_H2 * DEA_NODE + ST_H2] = -m->prony.nu[1];
+    const DeaPoint p = dea_point_on(&d, t);
+    int n, n_quad;
+    dea_solved_states(m, &n, &n_quad);
+    double full_y[DEA_NSTATES] = {0.0}, full[DEA_NSTATES][DEA_NSTATES];
+    memcpy(full_y, y, sizeof(double) * (size_t)n);
+    dea_state_partials(m, &p, full_y, full);
+    /* the solved block: with the seed's film the deficit and the two
+     * histories, which do not couple */
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) J[i * n + j] = full[i][j];
 }
 
 void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
@@ -152,7 +151,8 @@ void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t,
 {
     (void)ref;
     const DeaTrajectory d = trajectory(tr);
-    dea_energy_rates(m, &d, t, y, rates);
+    const DeaPoint p = dea_point_on(&d, t);
+    dea_energy_rates(m, &p, y, rates);
 }
 
 void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,

@@ -124,90 +124,6 @@ void dea_rebase_charge(const DeaModel *m, double y[DEA_NSTATES], const DeaCharge
     y[ST_U] = q - film_divider(&m->circ) * film_capacitance(&m->geom, to->x) * to->V_B;
 }
 
-/* Electrical quantities on the trajectory at one instant. */
-typedef struct {
-    double x, v, C, q, V_DE, i_B;
-} Electrical;
-
-static Electrical electrical_at(const DeaModel *m, const DeaTrajectory *tr, double t, double u)
-{
-    Electrical e;
-    e.x = dea_trajectory_position(tr, t);
-    e.v = dea_trajectory_velocity(tr, t);
-    e.C = film_capacitance(&m->geom, e.x);
-    e.q = film_charge_from_deficit(&m->circ, u, e.C, tr->V_B);
-    e.V_DE = e.q / e.C;
-    e.i_B = film_deficit_current(&m->circ, e.C, tr->V_B, u, e.C, tr->V_B);
-    return e;
-}
-
-/* du/dt on the trajectory (eq. 4, deficit form). */
-static double deficit_rate(const DeaModel *m, const DeaTrajectory *tr, double t, double x, double u)
-{
-    const double C = film_capacitance(&m->geom, x);
-    const double dC_dt = film_capacitance_dx(&m->geom, x) * dea_trajectory_velocity(tr, t);
-    return film_deficit_rate(&m->circ, C, dC_dt, u, tr->V_B);
-}
-
-void dea_rhs_states(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
-                    double ydot[DEA_NODE])
-{
-    /* a two-term film: u, h1, h2 are adjacent and CVODE's */
-    const double x = dea_trajectory_position(tr, t);
-    ydot[ST_U] = deficit_rate(m, tr, t, x, y[ST_U]);
-    qlv_history_rates(&m->prony, elastic_stress(m, x), &y[ST_H1], &ydot[ST_H1]);
-}
-
-void dea_energy_rates(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
-                      double rates[DEA_NQUAD])
-{
-    const Electrical e = electrical_at(m, tr, t, y[ST_U]);
-    rates[ST_EB - DEA_NODE] = tr->V_B * e.i_B;
-    rates[ST_ERE - DEA_NODE] = m->circ.R_E * e.i_B * e.i_B;
-    rates[ST_ERL - DEA_NODE] = e.V_DE * e.V_DE / m->circ.R_L;
-    rates[ST_WEM - DEA_NODE] = -film_maxwell_force(&m->geom, e.q, e.x) * e.v;
-}
-
-/* The rates of the histories of every branch, scattered to their states
- * (0 for branches the film does not have). */
-static void history_rates(const DeaModel *m, double sigma_e, const double *y, double ydot[DEA_NSTATES])
-{
-    if (m->prony.n <= 2) { /* the seed's film: its two states adjacent, read and written in place */
-        qlv_history_rates(&m->prony, sigma_e, &y[ST_H1], &ydot[ST_H1]);
-        ydot[ST_H3] = ydot[ST_H4] = 0.0;
-        return;
-    }
-    double h[DEA_PRONY_TERMS], dh[DEA_PRONY_TERMS] = {0.0};
-    qlv_history_rates(&m->prony, sigma_e, histories(m, y, h), dh);
-    for (int i = 0; i < DEA_PRONY_TERMS; ++i) ydot[DEA_HISTORY_STATE[i]] = dh[i];
-}
-
-void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
-             double ydot[DEA_NSTATES])
-{
-    const double x = dea_trajectory_position(tr, t);
-    ydot[ST_U] = deficit_rate(m, tr, t, x, y[ST_U]);
-    history_rates(m, elastic_stress(m, x), y, ydot);
-    dea_energy_rates(m, tr, t, y, &ydot[DEA_NODE]);
-}
-
-void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
-                  double J[DEA_NSTATES][DEA_NSTATES])
-{
-    const Electrical e = electrical_at(m, tr, t, y[ST_U]);
-    const double di_du = -1.0 / (e.C * m->circ.R_E); /* and dq/du = 1 */
-
-    for (int i = 0; i < DEA_NSTATES; ++i)
-        for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
-    J[ST_U][ST_U] = film_charge_rate_dq(&m->circ, e.C);
-    for (int b = 0; b < m->prony.n; ++b) J[DEA_HISTORY_STATE[b]][DEA_HISTORY_STATE[b]] = -m->prony.nu[b];
-    J[ST_EB][ST_U] = tr->V_B * di_du;
-    J[ST_ERE][ST_U] = 2.0 * m->circ.R_E * e.i_B * di_du;
-    J[ST_ERL][ST_U] = 2.0 * e.V_DE / (e.C * m->circ.R_L);
-    /* F_em is quadratic in q: dF_em/dq = 2 F_em(q = 1) q */
-    J[ST_WEM][ST_U] = -2.0 * film_maxwell_force(&m->geom, 1.0, e.x) * e.q * e.v;
-}
-
 void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
                  const DeaChargeRef *ref, DeaOutputs *o)
 {
@@ -299,6 +215,44 @@ DeaPoint dea_point_on(const DeaTrajectory *tr, double t)
     return (DeaPoint){dea_trajectory_position(tr, t), dea_trajectory_velocity(tr, t), tr->a0, tr->V_B, tr->V_B};
 }
 
+/* The rates of the histories of every branch, scattered to their states
+ * (0 for branches the film does not have). */
+static void history_rates(const DeaModel *m, double sigma_e, const double *y, double ydot[DEA_NSTATES])
+{
+    if (m->prony.n <= 2) { /* the seed's film: its two states adjacent, read and written in place */
+        qlv_history_rates(&m->prony, sigma_e, &y[ST_H1], &ydot[ST_H1]);
+        ydot[ST_H3] = ydot[ST_H4] = 0.0;
+        return;
+    }
+    double h[DEA_PRONY_TERMS], dh[DEA_PRONY_TERMS] = {0.0};
+    qlv_history_rates(&m->prony, sigma_e, histories(m, y, h), dh);
+    for (int i = 0; i < DEA_PRONY_TERMS; ++i) ydot[DEA_HISTORY_STATE[i]] = dh[i];
+}
+
+/* du/dt at a point (eq. 4, deficit form): the circuit relaxing the deficit,
+ * the capacitance changing with the motion, and the drive of a V_B that
+ * differs from V_ref (zero on a Co-Simulation step, where V_ref = V_B). */
+static double deficit_rate(const DeaModel *m, const DeaPoint *p, double C, double u)
+{
+    const double dC_dt = film_capacitance_dx(&m->geom, p->x) * p->v;
+    double rate = film_deficit_rate(&m->circ, C, dC_dt, u, p->V_ref);
+    if (p->V_B != p->V_ref) rate += (p->V_B - p->V_ref) / m->circ.R_E;
+    return rate;
+}
+
+/* The energy integrals' rates: V_B i_B from the source, R_E i_B^2 in the
+ * electrodes, V_DE^2 / R_L by leakage, -F_em v into mechanical work. */
+static void energy_rates(const DeaModel *m, const DeaPoint *p, double C, double u, double rates[DEA_NQUAD])
+{
+    const double q = film_charge_from_deficit(&m->circ, u, C, p->V_ref);
+    const double V_DE = q / C;
+    const double i_B = film_deficit_current(&m->circ, C, p->V_B, u, C, p->V_ref);
+    rates[ST_EB - DEA_NODE] = p->V_B * i_B;
+    rates[ST_ERE - DEA_NODE] = m->circ.R_E * i_B * i_B;
+    rates[ST_ERL - DEA_NODE] = V_DE * V_DE / m->circ.R_L;
+    rates[ST_WEM - DEA_NODE] = -film_maxwell_force(&m->geom, q, p->x) * p->v;
+}
+
 void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double ydot[DEA_NSTATES])
 {
     dea_rates_at_stress(m, p, elastic_stress(m, p->x), y, ydot);
@@ -307,20 +261,22 @@ void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES]
 void dea_rates_at_stress(const DeaModel *m, const DeaPoint *p, double sigma_e, const double y[DEA_NSTATES],
                          double ydot[DEA_NSTATES])
 {
-    /* the same operations as dea_rhs on a trajectory, plus the drive of a
-     * V_B that differs from V_ref (zero on a trajectory) */
     const double C = film_capacitance(&m->geom, p->x);
-    const double dC_dt = film_capacitance_dx(&m->geom, p->x) * p->v;
-    ydot[ST_U] = film_deficit_rate(&m->circ, C, dC_dt, y[ST_U], p->V_ref);
-    if (p->V_B != p->V_ref) ydot[ST_U] += (p->V_B - p->V_ref) / m->circ.R_E;
+    ydot[ST_U] = deficit_rate(m, p, C, y[ST_U]);
     history_rates(m, sigma_e, y, ydot);
-    const double q = film_charge_from_deficit(&m->circ, y[ST_U], C, p->V_ref);
-    const double V_DE = q / C;
-    const double i_B = film_deficit_current(&m->circ, C, p->V_B, y[ST_U], C, p->V_ref);
-    ydot[ST_EB] = p->V_B * i_B;
-    ydot[ST_ERE] = m->circ.R_E * i_B * i_B;
-    ydot[ST_ERL] = V_DE * V_DE / m->circ.R_L;
-    ydot[ST_WEM] = -film_maxwell_force(&m->geom, q, p->x) * p->v;
+    energy_rates(m, p, C, y[ST_U], &ydot[DEA_NODE]);
+}
+
+void dea_solved_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NODE], double ydot[DEA_NODE])
+{
+    /* a two-term film: u, h1, h2 are adjacent and CVODE's */
+    ydot[ST_U] = deficit_rate(m, p, film_capacitance(&m->geom, p->x), y[ST_U]);
+    qlv_history_rates(&m->prony, elastic_stress(m, p->x), &y[ST_H1], &ydot[ST_H1]);
+}
+
+void dea_energy_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NODE], double rates[DEA_NQUAD])
+{
+    energy_rates(m, p, film_capacitance(&m->geom, p->x), y[ST_U], rates);
 }
 
 /* The electrical quantities at a point and their derivatives with respect
@@ -357,18 +313,40 @@ static ElectricalPartials electrical_partials(const DeaModel *m, const DeaPoint 
     return e;
 }
 
+/* d ydot / d y: the deficit's own rate, the histories' decays, and the
+ * energy rates by the deficit (the only state any rate depends on besides
+ * its own). */
+static void state_partials(const DeaModel *m, const DeaPoint *p, const ElectricalPartials *e,
+                           double J[DEA_NSTATES][DEA_NSTATES])
+{
+    const FilmCircuit *c = &m->circ;
+    for (int i = 0; i < DEA_NSTATES; ++i)
+        for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
+    J[ST_U][ST_U] = film_charge_rate_dq(c, e->C);
+    for (int b = 0; b < m->prony.n; ++b) J[DEA_HISTORY_STATE[b]][DEA_HISTORY_STATE[b]] = -m->prony.nu[b];
+    J[ST_EB][ST_U] = p->V_B * e->di_du;
+    J[ST_ERE][ST_U] = 2.0 * c->R_E * e->i * e->di_du;
+    J[ST_ERL][ST_U] = 2.0 * e->V * e->dV_du / c->R_L;
+    J[ST_WEM][ST_U] = -e->dF_du * p->v;
+}
+
+void dea_state_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES],
+                        double J[DEA_NSTATES][DEA_NSTATES])
+{
+    const ElectricalPartials e = electrical_partials(m, p, y[ST_U]);
+    state_partials(m, p, &e, J);
+}
+
 void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES],
                         double J[DEA_NSTATES][DEA_NSTATES], double Jin[DEA_NSTATES][DEA_NINPUTS])
 {
-    for (int i = 0; i < DEA_NSTATES; ++i) {
-        for (int j = 0; j < DEA_NSTATES; ++j) J[i][j] = 0.0;
+    for (int i = 0; i < DEA_NSTATES; ++i)
         for (int k = 0; k < DEA_NINPUTS; ++k) Jin[i][k] = 0.0;
-    }
     const FilmCircuit *c = &m->circ;
     const ElectricalPartials e = electrical_partials(m, p, y[ST_U]);
+    state_partials(m, p, &e, J);
     const double g = 1.0 / c->R_E + 1.0 / c->R_L, k = film_divider(c);
     /* du/dt = (V_B - V_ref)/R_E - u g / C - k V_ref C' v (eq. 4, deficit form) */
-    J[ST_U][ST_U] = film_charge_rate_dq(c, e.C);
     Jin[ST_U][IN_V_B] = 1.0 / c->R_E;
     Jin[ST_U][IN_X] = y[ST_U] * g * e.dC / (e.C * e.C) - k * p->V_ref * e.d2C * p->v;
     Jin[ST_U][IN_V] = -k * p->V_ref * e.dC;
@@ -377,19 +355,14 @@ void dea_rates_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA
     const double dse_dx = ogden_stiffness_at(&m->ogden_film, lambda) / m->geom.x_ref;
     for (int b = 0; b < m->prony.n; ++b) {
         const int h = DEA_HISTORY_STATE[b];
-        J[h][h] = -m->prony.nu[b];
         Jin[h][IN_X] = -m->prony.nu[b] * m->prony.c[b] * dse_dx;
     }
     /* the energy rates: V_B i, R_E i^2, V_DE^2 / R_L, -F_em v */
-    J[ST_EB][ST_U] = p->V_B * e.di_du;
     Jin[ST_EB][IN_X] = p->V_B * e.di_dx;
     Jin[ST_EB][IN_V_B] = e.i + p->V_B / c->R_E;
-    J[ST_ERE][ST_U] = 2.0 * c->R_E * e.i * e.di_du;
     Jin[ST_ERE][IN_X] = 2.0 * c->R_E * e.i * e.di_dx;
     Jin[ST_ERE][IN_V_B] = 2.0 * e.i;
-    J[ST_ERL][ST_U] = 2.0 * e.V * e.dV_du / c->R_L;
     Jin[ST_ERL][IN_X] = 2.0 * e.V * e.dV_dx / c->R_L;
-    J[ST_WEM][ST_U] = -e.dF_du * p->v;
     Jin[ST_WEM][IN_X] = -e.dF_dx * p->v;
     Jin[ST_WEM][IN_V] = -e.F;
 }

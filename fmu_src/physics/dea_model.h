@@ -157,19 +157,6 @@ void dea_solved_states(const DeaModel *m, int *n_solved, int *n_quad);
 /* Initial state at the inputs (contract: electrical steady state, film
  * relaxed or freshly stretched, energy integrals zero). */
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES]);
-/* Right-hand side of the ODE at time t on the trajectory: all states (what
- * CVODE solves for a film of three or four Prony terms), or the DEA_NODE
- * solved ones of a two-term film, or the DEA_NQUAD energy rates (from the
- * solved states). */
-void dea_rhs(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
-             double ydot[DEA_NSTATES]);
-void dea_rhs_states(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
-                    double ydot[DEA_NODE]);
-void dea_energy_rates(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NODE],
-                      double rates[DEA_NQUAD]);
-/* Analytic Jacobian d ydot / d y, row-major J[i][j] = d ydot_i / d y_j. */
-void dea_jacobian(const DeaModel *m, const DeaTrajectory *tr, double t, const double y[DEA_NSTATES],
-                  double J[DEA_NSTATES][DEA_NSTATES]);
 /* All outputs at position x, acceleration a and voltage V_B, with the
  * charge deficit in y referring to ref. */
 void dea_outputs(const DeaModel *m, double x, double a, double V_B, const double y[DEA_NSTATES],
@@ -194,9 +181,20 @@ enum { IN_V_B, IN_X, IN_V, IN_A, DEA_NINPUTS };
 
 /* The point on a trajectory at time t (V_ref = V_B). */
 DeaPoint dea_point_on(const DeaTrajectory *tr, double t);
-/* Rates of all DEA_NSTATES states at a point, u relative to (x, V_ref):
- * for a trajectory's point, the same numbers as dea_rhs. */
+/* The model's rates, in one formulation at a point, u relative to (x, V_ref)
+ * (eqs. 4, 21-22 and the energy integrals): Co-Simulation evaluates them at
+ * the point of its trajectory (dea_point_on), Model Exchange and the load
+ * model at their own.  dea_rates gives all DEA_NSTATES (what CVODE solves for
+ * a film of three or four Prony terms); dea_solved_rates the DEA_NODE that
+ * CVODE solves for the seed's two-term film, dea_energy_rates the DEA_NQUAD
+ * energy rates from them (its quadratures). */
 void dea_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double ydot[DEA_NSTATES]);
+void dea_solved_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NODE], double ydot[DEA_NODE]);
+void dea_energy_rates(const DeaModel *m, const DeaPoint *p, const double y[DEA_NODE], double rates[DEA_NQUAD]);
+/* d ydot / d y alone (what CVODE's Newton iteration needs), J[i][j] =
+ * d ydot_i / d y_j: the by-state half of dea_rates_partials. */
+void dea_state_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES],
+                        double J[DEA_NSTATES][DEA_NSTATES]);
 /* The elastic stress sigma_e(x) of the film's stretch at position x (eq. 13),
  * and the rates and outputs at a point with it given: a model that needs
  * both at one point (load_model.c) computes the Ogden law once. */

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 static int check_failures = 0;
 static int check_count = 0;
@@ -30,10 +31,35 @@ static int check_count = 0;
         }                                                                                    \
     } while (0)
 
-static int check_report(const char *name)
+/* Named cases: a test file lists its cases once,
+ *     static const TestCase CASES[] = {CASE(name_of_one), ...};
+ * and its main returns run_cases("suite", CASES, N, argc, argv), which runs
+ * every case (or those named on the command line) and prints each with its
+ * result, so that a failure says which behaviour broke. */
+typedef struct {
+    const char *name;
+    void (*run)(void);
+} TestCase;
+#define CASE(fn) {#fn, fn}
+#define N_CASES(cases) (sizeof(cases) / sizeof((cases)[0]))
+
+static int run_cases(const char *suite, const TestCase *cases, size_t n, int argc, char **argv)
 {
-    printf("%s: %d checks, %d failed\n", name, check_count, check_failures);
-    return check_failures ? 1 : 0;
+    int failed_cases = 0, ran = 0;
+    for (size_t i = 0; i < n; ++i) {
+        int wanted = argc < 2;
+        for (int a = 1; a < argc; ++a) wanted |= strcmp(argv[a], cases[i].name) == 0;
+        if (!wanted) continue;
+        const int failures_before = check_failures, checks_before = check_count;
+        cases[i].run();
+        const int failed = check_failures - failures_before;
+        printf("%s.%s: %s (%d checks)\n", suite, cases[i].name, failed ? "FAILED" : "ok",
+               check_count - checks_before);
+        failed_cases += failed != 0;
+        ++ran;
+    }
+    printf("%s: %d cases, %d failed\n", suite, ran, failed_cases);
+    return failed_cases || ran == 0 ? 1 : 0;
 }
 
 /* Central difference of f at x with step h. */

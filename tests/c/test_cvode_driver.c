@@ -59,13 +59,12 @@ static int start(Solver *s, const SolverLimits *lim)
 
 static const SolverLimits DEFAULTS = {0.0, 100000, 5, 7, 10};
 
-int main(void)
+/* the largest step: every internal step within h_max, and many of them */
+static void every_internal_step_stays_within_h_max(void)
 {
     char msg[512];
     double y[2], t;
     int root;
-
-    /* the largest step: every internal step within h_max, and many of them */
     {
         Problem p = {0};
         Solver *s = make(&p);
@@ -82,7 +81,14 @@ int main(void)
         CHECK(solver_stats(s).steps >= 50);
         solver_free(s);
     }
-    /* the highest order: a smooth problem climbs to 5 unless held at 2 */
+}
+
+/* the highest order: a smooth problem climbs to 5 unless held at 2 */
+static void the_order_climbs_to_max_order_and_no_further(void)
+{
+    char msg[512];
+    double y[2], t;
+    int root;
     for (int q = 1; q <= 5; q += 4) {
         Problem p = {0};
         Solver *s = make(&p);
@@ -97,9 +103,14 @@ int main(void)
         CHECK(highest == lim.max_order);
         solver_free(s);
     }
-    /* the error-test failures: the step across a jump of the rate fails the
-     * error test; allowed one failure, CVODE gives up at the first; allowed
-     * ten (more than the jump needs), it goes through */
+}
+
+/* the error-test failures: the step across a jump of the rate fails the error test; allowed one failure, CVODE gives up at the first; allowed ten, it goes through */
+static void max_err_test_fails_limits_the_error_test_failures(void)
+{
+    char msg[512];
+    double y[2], t;
+    int root;
     for (int n = 1; n <= 10; n += 9) {
         Problem p = {0, 1, 0};
         Solver *s = make(&p);
@@ -112,9 +123,14 @@ int main(void)
         else CHECK(solver_trace(s).err_test_fails >= 2);
         solver_free(s);
     }
-    /* the convergence failures: a rate that cannot be evaluated fails each
-     * attempt, and CVODE gives up after exactly N (with 0, CVODE's "no limit",
-     * it would retry for ever) */
+}
+
+/* the convergence failures: a rate that cannot be evaluated fails each attempt, and CVODE gives up after exactly N */
+static void max_conv_fails_limits_the_convergence_failures(void)
+{
+    char msg[512];
+    double y[2], t;
+    int root;
     for (int n = 1; n <= 10; n += 3) {
         Problem p = {0};
         Solver *s = make(&p);
@@ -128,7 +144,14 @@ int main(void)
         CHECK(solver_trace(s).conv_fails - before == n);
         solver_free(s);
     }
-    /* the internal steps of one advance */
+}
+
+/* the internal steps of one advance */
+static void max_steps_limits_the_internal_steps_of_one_advance(void)
+{
+    char msg[512];
+    double y[2], t;
+    int root;
     {
         Problem p = {0};
         Solver *s = make(&p);
@@ -140,7 +163,14 @@ int main(void)
         CHECK(strstr(msg, "solver.max_steps = 40") != NULL);
         solver_free(s);
     }
-    /* a step that cannot move the time ends the advance at once */
+}
+
+/* a step that cannot move the time ends the advance at once */
+static void a_step_that_cannot_move_the_time_ends_the_advance(void)
+{
+    char msg[512];
+    double y[2], t;
+    int root;
     {
         Problem p = {0};
         Solver *s = make(&p);
@@ -154,7 +184,11 @@ int main(void)
         CHECK(p.calls - calls < 100);
         solver_free(s);
     }
-    /* the dense solve: x = (1, -2, 3) of a system whose first pivot is 0 */
+}
+
+/* the dense solve: x = (1, -2, 3) of a system whose first pivot is 0 */
+static void the_dense_solve_pivots_and_refuses_a_singular_system(void)
+{
     {
         const double A[9] = {0.0, 2.0, 1.0, 1.0, 1.0, 1.0, 4.0, -1.0, 2.0};
         double b[3] = {0.0 * 1 + 2.0 * -2 + 1.0 * 3, 1.0 - 2.0 + 3.0, 4.0 + 2.0 + 6.0};
@@ -170,5 +204,18 @@ int main(void)
         CHECK(solver_dense_solve(2, singular, c) == -1);
         CHECK(solver_dense_solve(SOLVER_MAX_STATES + 1, A, b) == -1);
     }
-    return check_report("cvode_driver");
+}
+
+int main(int argc, char **argv)
+{
+    static const TestCase CASES[] = {
+        CASE(every_internal_step_stays_within_h_max),
+        CASE(the_order_climbs_to_max_order_and_no_further),
+        CASE(max_err_test_fails_limits_the_error_test_failures),
+        CASE(max_conv_fails_limits_the_convergence_failures),
+        CASE(max_steps_limits_the_internal_steps_of_one_advance),
+        CASE(a_step_that_cannot_move_the_time_ends_the_advance),
+        CASE(the_dense_solve_pivots_and_refuses_a_singular_system),
+    };
+    return run_cases("cvode_driver", CASES, N_CASES(CASES), argc, argv);
 }

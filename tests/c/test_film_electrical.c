@@ -13,7 +13,8 @@ static double energy_at_fixed_charge(double x)
     return film_electrostatic_energy(film_capacitance(&G, x), Q_FIXED);
 }
 
-int main(void)
+/* eqs. (1)-(3) by hand, as eps area / thickness, and incompressibility */
+static void the_capacitance_is_eq2_and_eq3_and_the_volume_is_kept(void)
 {
     const double x = 0.014;
     /* eq. (2) by hand: eps y_p lambda_p x^2 / (z' x') */
@@ -28,7 +29,12 @@ int main(void)
     /* incompressibility: volume conserved */
     CHECK_CLOSE(area * film_thickness(&G, x), G.x_ref * G.y_ref * G.z_ref, 1e-14, 0.0);
     CHECK_CLOSE(film_capacitance_dx(&G, x), CENTRAL_DIFF(capacitance_of, x, 1e-7), 1e-8, 0.0);
+}
 
+/* eq. (4): the steady charge, the discharge, and the deficit form with q = u + k C V_B */
+static void the_charge_rate_is_eq4_in_both_forms(void)
+{
+    const double x = 0.014;
     /* eq. (4): the steady charge makes dq/dt vanish; zero voltage discharges */
     const double C = film_capacitance(&G, x);
     const double q_ss = film_steady_charge(&CIRC, C, 4000.0);
@@ -51,7 +57,12 @@ int main(void)
                 film_source_current(&CIRC, 1000.0, q_of_u / C2), 1e-12, 0.0);
     /* source current through R_E */
     CHECK_CLOSE(film_source_current(&CIRC, 4000.0, 3000.0), 1000.0 / 1e5, 1e-15, 0.0);
+}
 
+/* eq. (7) against eqs. (5)-(6) and the energy's derivative at fixed charge */
+static void the_maxwell_force_is_eq7_and_the_virtual_work_of_the_stored_energy(void)
+{
+    const double x = 0.014, C = film_capacitance(&G, x);
     /* eq. (7) equals eq. (5)-(6): -eps E^2 times the cross-section z y_p */
     const double q = 2.5e-6, V = q / C, E = V / film_thickness(&G, x);
     CHECK_CLOSE(film_maxwell_force(&G, q, x), -G.eps * E * E * film_cross_section(&G, x), 1e-14, 0.0);
@@ -60,5 +71,14 @@ int main(void)
     Q_FIXED = q;
     CHECK_CLOSE(film_maxwell_force(&G, q, x), CENTRAL_DIFF(energy_at_fixed_charge, x, 1e-7), 1e-7, 0.0);
     CHECK(film_maxwell_force(&G, q, x) < 0.0);
-    return check_report("film_electrical");
+}
+
+int main(int argc, char **argv)
+{
+    static const TestCase CASES[] = {
+        CASE(the_capacitance_is_eq2_and_eq3_and_the_volume_is_kept),
+        CASE(the_charge_rate_is_eq4_in_both_forms),
+        CASE(the_maxwell_force_is_eq7_and_the_virtual_work_of_the_stored_energy),
+    };
+    return run_cases("film_electrical", CASES, N_CASES(CASES), argc, argv);
 }

@@ -8,7 +8,8 @@ static const double LP = 3.0;
 
 static double sigma_of(double lambda) { return ogden_stress(&OG, lambda, LP); }
 
-int main(void)
+/* eq. (13) by hand, zero at rest, and K_e = d sigma_e / d lambda */
+static void the_ogden_stress_is_eq13_and_its_stiffness_its_derivative(void)
 {
     /* eq. (13) by hand for one term */
     const OgdenParams one = {2, {1000.0, 0.0}, {2.0, 1.0}};
@@ -18,14 +19,22 @@ int main(void)
     /* K_e = d sigma_e / d lambda */
     for (double lam = 1.5; lam < 8.0; lam += 0.75)
         CHECK_CLOSE(ogden_stiffness(&OG, lam, LP), CENTRAL_DIFF(sigma_of, lam, 1e-6), 1e-7, 0.0);
+}
 
+/* eq. (14): g(0) = 1, g(inf) = c0, and its value in between */
+static void the_prony_relaxation_is_eq14(void)
+{
     /* eq. (14): g(0) = 1, g(inf) = c0 */
     CHECK_CLOSE(prony_c0(&PR), 1.0 - 0.397 - 0.381, 1e-15, 0.0);
     CHECK_CLOSE(prony_relaxation(&PR, 0.0), 1.0, 1e-15, 0.0);
     CHECK_CLOSE(prony_relaxation(&PR, 1e6), prony_c0(&PR), 1e-15, 0.0);
     CHECK_CLOSE(prony_relaxation(&PR, 2.0),
                 prony_c0(&PR) + 0.397 * exp(-1.333 * 2.0) + 0.381 * exp(-0.0754 * 2.0), 1e-15, 0.0);
+}
 
+/* a film at rest is relaxed: the history does not move */
+static void a_relaxed_film_rests_at_c0_sigma_e(void)
+{
     /* a film at rest is relaxed: the history does not move and the stress is c0 sigma_e */
     const double se = sigma_of(5.0);
     double h[PRONY_MAX_TERMS], dh[PRONY_MAX_TERMS];
@@ -34,7 +43,13 @@ int main(void)
     CHECK_CLOSE(dh[0], 0.0, 0.0, 1e-12 * se);
     CHECK_CLOSE(dh[1], 0.0, 0.0, 1e-12 * se);
     CHECK_CLOSE(qlv_stress(&PR, se, h), prony_c0(&PR) * se, 1e-14, 0.0);
+}
 
+/* the history's closed form over a hold gives sigma_e g(t) */
+static void a_step_relaxes_as_the_prony_function(void)
+{
+    const double se = sigma_of(5.0);
+    double dh[PRONY_MAX_TERMS];
     /* step response: h(t) in closed form over a hold gives sigma_e g(t)
      * (integrate the linear history ODE exactly) */
     const double h0[PRONY_MAX_TERMS] = {0.0, 0.0};
@@ -44,8 +59,23 @@ int main(void)
     double ht[PRONY_MAX_TERMS];
     for (int i = 0; i < PR.n; ++i) ht[i] = -PR.c[i] * se * (1.0 - exp(-PR.nu[i] * t));
     CHECK_CLOSE(qlv_stress(&PR, se, ht), se * prony_relaxation(&PR, t), 1e-14, 0.0);
+}
 
+/* eq. (23): F = z' y' sigma / lambda */
+static void the_force_is_eq23(void)
+{
     /* eq. (23): F = z' y' sigma / lambda */
     CHECK_CLOSE(qlv_force(5e-4, 0.0333, 4.0, 2e5), 5e-4 * 0.0333 * 2e5 / 4.0, 1e-15, 0.0);
-    return check_report("film_qlv");
+}
+
+int main(int argc, char **argv)
+{
+    static const TestCase CASES[] = {
+        CASE(the_ogden_stress_is_eq13_and_its_stiffness_its_derivative),
+        CASE(the_prony_relaxation_is_eq14),
+        CASE(a_relaxed_film_rests_at_c0_sigma_e),
+        CASE(a_step_relaxes_as_the_prony_function),
+        CASE(the_force_is_eq23),
+    };
+    return run_cases("film_qlv", CASES, N_CASES(CASES), argc, argv);
 }
