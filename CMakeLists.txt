@@ -132,8 +132,9 @@ include(CheckIPOSupported)
 check_ipo_supported(RESULT DEA_IPO OUTPUT ipo_why LANGUAGES C)
 function(add_fmu_binaries NAME BINDING_HEADER BINDING_SOURCE gen_dir)
   add_library(${NAME}_core STATIC ${DEA_CORE_SOURCES} ${BINDING_SOURCE} ${gen_dir}/token.c)
+  get_filename_component(binding_dir "${BINDING_SOURCE}" DIRECTORY)
   target_compile_definitions(${NAME}_core PUBLIC MODEL_BINDING="${BINDING_HEADER}")
-  target_include_directories(${NAME}_core PUBLIC fmu_src/core)
+  target_include_directories(${NAME}_core PUBLIC fmu_src/core "${binding_dir}")
   target_link_libraries(${NAME}_core PUBLIC dea_solver dea_bindings)
   foreach(v 2 3)
     set(lib ${NAME}_fmi${v})
@@ -169,7 +170,8 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
   # the generator links the binding for the model's nominals at the defaults
   add_executable(gen_${NAME} fmu_src/generator/gen_model_description.c ${BINDING_SOURCE})
   target_compile_definitions(gen_${NAME} PRIVATE MODEL_BINDING="${BINDING_HEADER}" MODEL_VERSION="${PROJECT_VERSION}")
-  target_include_directories(gen_${NAME} PRIVATE fmu_src/core)
+  get_filename_component(binding_dir "${BINDING_SOURCE}" DIRECTORY)
+  target_include_directories(gen_${NAME} PRIVATE fmu_src/core "${binding_dir}")
   target_link_libraries(gen_${NAME} PRIVATE dea_physics dea_bindings)
   add_custom_command(
     OUTPUT ${gen_dir}/token.c ${gen_dir}/fmi2/modelDescription.xml ${gen_dir}/fmi3/modelDescription.xml
@@ -245,10 +247,30 @@ function(add_fmu NAME BINDING_HEADER BINDING_SOURCE)
   add_custom_target(${NAME}_fmus ALL DEPENDS ${fmu2} ${fmu3})
 endfunction()
 
-add_fmu(ConstantForceDEA dea_binding.h fmu_src/bindings/dea_binding.c)
-add_fmu(ConstantForceDEA_Load load_binding.h fmu_src/bindings/load_binding.c)
-# a spring-damper load for co-simulation with the load FMU, on the same core
-add_fmu(LoadSpringDamper spring_binding.h fmu_src/bindings/spring_binding.c)
+# Every FMU of the one list of models (fmu_src/models.txt: a name and a
+# binding per line; the bindings in the list's bindings/ folder).  The
+# Python package carries the list (deasim/data/models.txt).
+set(DEA_MODEL_LIST "${CMAKE_SOURCE_DIR}/fmu_src/models.txt" CACHE FILEPATH "The list of the FMUs to build")
+get_filename_component(dea_model_dir "${DEA_MODEL_LIST}" DIRECTORY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${DEA_MODEL_LIST}")
+file(STRINGS "${DEA_MODEL_LIST}" dea_model_lines REGEX "^[A-Za-z]")
+set(DEA_MODELS "")
+foreach(line IN LISTS dea_model_lines)
+  string(REGEX MATCH "^([A-Za-z_][A-Za-z0-9_]*)[ \t]+([A-Za-z_][A-Za-z0-9_]*)[ \t]*$" matched "${line}")
+  if(NOT matched)
+    message(FATAL_ERROR "${DEA_MODEL_LIST}: '${line}' is not 'NAME binding'")
+  endif()
+  # the binding in the list's bindings/ folder, else in the project's
+  set(binding_dir "${dea_model_dir}/bindings")
+  if(NOT EXISTS "${binding_dir}/${CMAKE_MATCH_2}.c")
+    set(binding_dir "${CMAKE_SOURCE_DIR}/fmu_src/bindings")
+  endif()
+  add_fmu(${CMAKE_MATCH_1} ${CMAKE_MATCH_2}.h ${binding_dir}/${CMAKE_MATCH_2}.c)
+  list(APPEND DEA_MODELS ${CMAKE_MATCH_1})
+endforeach()
+if(NOT DEA_CROSS)
+  configure_file("${DEA_MODEL_LIST}" "${CMAKE_BINARY_DIR}/models.txt" COPYONLY)
+endif()
 
 # The work cycle on one binary (FMI 2 or 3), built for each target, so that
 # each platform's binary runs where it is meant to (natively, wine64,

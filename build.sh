@@ -169,7 +169,7 @@ after=$(stat -c %Y build/ConstantForceDEA.fmu 2>/dev/null || echo none)
 # install -C leaves an unchanged file (and its time) alone, so nothing below
 # runs again when nothing changed
 DATA=python/deasim/data
-for f in build/*.fmu build/bench_dostep build/libdeafilm.so; do install -C -m "$([ -x "$f" ] && echo 755 || echo 644)" "$f" "$DATA/"; done
+for f in build/*.fmu build/models.txt build/bench_dostep build/libdeafilm.so; do install -C -m "$([ -x "$f" ] && echo 755 || echo 644)" "$f" "$DATA/"; done
 VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' python/pyproject.toml)
 WHEEL=build/dist/deasim-$VERSION-py3-none-linux_x86_64.whl
 if [ ! -f "$WHEEL" ] || [ -n "$(find python -type f -newer "$WHEEL" ! -path '*/__pycache__/*' ! -path '*.egg-info/*' ! -path 'python/build/*' -print -quit)" ]; then

@@ -12,27 +12,6 @@
 
 int model_build(const ModelParams *p, Model *m, char *msg, size_t len) { return load_model_build(p, m, msg, len); }
 
-ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
-{
-    (void)t; /* held */
-    return tr->in;
-}
-
-int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
-{
-    (void)t, (void)tick;
-    return model_same_up_to_rounding(given->V_B, tr->in.V_B) && model_same_up_to_rounding(given->F_ext, tr->in.F_ext);
-}
-
-/* Both inputs are held: setting one takes effect on the running state. */
-int model_input_starts_trajectory(unsigned vr)
-{
-    (void)vr;
-    return 0;
-}
-
-void model_inputs_as_set(ModelInputs *at, const ModelInputs *set) { *at = *set; }
-
 int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t len)
 {
     if (!isfinite(in->V_B)) return snprintf(msg, len, "input V_B = %g V is not finite", in->V_B), -1;
@@ -42,26 +21,19 @@ int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t 
     return dea_voltage_check(&m->film, in->V_B, m->x_max, "with the platform up to stop.x_max =", msg, len);
 }
 
-int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len)
-{
-    /* the platform's motion is the model's: the stops keep it in the domain */
-    (void)t_from, (void)t_to;
-    return model_check_inputs(m, &tr->in, msg, len);
-}
-
 void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_NSTATES], ModelReference *ref)
 {
     load_initial_state(m, in, y, ref);
 }
 
+#define MODEL_HAS_REFERENCE_AT
 ModelReference model_reference_at(const ModelReference *current, const ModelInputs *in)
 {
     /* the deficit refers to the voltage set; the contact stays what it is */
     return (LoadRef){in->V_B, current->contact};
 }
 
-void model_reference_follow(ModelReference *ref, const ModelInputs *now) { (void)ref, (void)now; }
-
+#define MODEL_HAS_PHYSICAL_REFERENCE
 ModelReference model_physical_reference(const ModelReference *current)
 {
     return (LoadRef){0.0, current->contact}; /* u is the charge when V_ref = 0 */
@@ -69,6 +41,7 @@ ModelReference model_physical_reference(const ModelReference *current)
 
 void model_nominals(const Model *m, double nominal[MODEL_NSTATES]) { load_state_nominals(m, nominal); }
 
+#define MODEL_HAS_REBASE
 void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)
 {
     /* the charge is kept: u changes by k C(x) (V_from - V_to) at the
@@ -80,6 +53,7 @@ void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference 
     y[LS_U] = yd[ST_U];
 }
 
+#define MODEL_HAS_CHECK_REFERENCE
 int model_check_reference(const Model *m, const ModelReference *ref, char *msg, size_t len)
 {
     (void)m;
@@ -91,60 +65,18 @@ int model_check_reference(const Model *m, const ModelReference *ref, char *msg, 
     return 0;
 }
 
+#define MODEL_HAS_SOLVER_SPLIT
 void model_solver_split(const Model *m, int *n_solved, int *n_quad) { load_solved_states(m, n_solved, n_quad); }
 
-/* The solver's state (its first n_solved entries) as a whole state, the
- * quadratures at 0 (no rate depends on them). */
-static int solved_view(const Model *m, const double *y, double full[MODEL_NSTATES])
-{
-    int n_solved, n_quad;
-    load_solved_states(m, &n_solved, &n_quad);
-    /* copies of constant sizes (inlined): the seed's film, or every state */
-    memset(full, 0, sizeof(double) * MODEL_NSTATES);
-    if (n_solved == LOAD_NSOLVED) memcpy(full, y, sizeof(double) * LOAD_NSOLVED);
-    else memcpy(full, y, sizeof(double) * MODEL_NSTATES);
-    return n_solved;
-}
-
-void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
-                      double *ydot)
-{
-    (void)t;
-    double full[MODEL_NSTATES], rates[MODEL_NSTATES];
-    const int n = solved_view(m, y, full);
-    load_rates(m, &tr->in, ref, full, rates);
-    for (int i = 0; i < n; ++i) ydot[i] = rates[i];
-}
-
-void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
-                           const double *y, double *J)
-{
-    (void)t;
-    double full[MODEL_NSTATES];
-    const int n = solved_view(m, y, full);
-    double Jf[MODEL_NSTATES][MODEL_NSTATES], Jin[MODEL_NSTATES][MODEL_NINPUTS];
-    load_rates_partials(m, &tr->in, ref, full, Jf, Jin);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) J[i * n + j] = Jf[i][j];
-}
-
-void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
-                            const double *y, double *rates)
-{
-    (void)t;
-    double full[MODEL_NSTATES], all[MODEL_NSTATES];
-    const int n = solved_view(m, y, full);
-    load_rates(m, &tr->in, ref, full, all);
-    memcpy(rates, all + n, sizeof(double) * LOAD_NQUAD);
-}
-
+#define MODEL_HAS_ROOTS
 void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                  double *g)
 {
     (void)t;
-    double full[MODEL_NSTATES];
-    solved_view(m, y, full);
-    load_roots(m, &tr->in, ref, full, g);
+    double whole[MODEL_NSTATES];
+    int n_quad;
+    model_whole_state(m, y, whole, &n_quad);
+    load_roots(m, &tr->in, ref, whole, g);
 }
 
 /* The position tolerance of a run: the relative tolerance of the
@@ -157,6 +89,7 @@ static double position_tolerance(const Model *m, const ModelInputs *in, const Mo
     return rtol * scale[LS_X];
 }
 
+#define MODEL_HAS_EVENT
 int model_event(const Model *m, const ModelTrajectory *tr, double t, double rtol, double *y, ModelReference *ref)
 {
     (void)t;
@@ -203,22 +136,18 @@ void model_outputs_partials(const Model *m, const ModelTrajectory *tr, double t,
     load_outputs_partials(m, &tr->in, ref, y, d);
 }
 
-void model_hold_state(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
-                      const double *y, ModelOutputPartials *d)
-{
-    /* Co-Simulation holds the solver's states, which are the model's:
-     * the partials by the inputs are already those */
-    (void)m, (void)tr, (void)t, (void)ref, (void)y, (void)d;
-}
-
+#define MODEL_HAS_SCALES
 void model_scales(const Model *m, const ModelInputs *in, const double *y, double *scale)
 {
     const LoadRef free_ref = {in->V_B, CONTACT_NONE};
     load_state_scales(m, in, &free_ref, y, scale);
 }
 
+#define MODEL_HAS_WARNINGS
 int model_warnings(const Model *m, const ModelOutputs *o, unsigned *flags, double t,
                    void (*warn)(void *ctx, const char *text), void *ctx)
 {
     return dea_warnings(&m->film, &o->film, flags, t, warn, ctx);
 }
+
+#include "model_defaults.h"

@@ -23,6 +23,7 @@
 
 #define MODEL_NSTATES LOAD_NSTATES
 #define MODEL_NSOLVED LOAD_NSOLVED
+#define MODEL_NQUAD LOAD_NQUAD /* h3, h4 after them: unused by the seed's film */
 #define MODEL_NINPUTS LOAD_NINPUTS
 /* Root functions: the stops' events first (always watched; in Model
  * Exchange they are the event indicators), then the first FMU's early

@@ -24,10 +24,18 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include MODEL_BINDING
 #include "solver.h"
 #include "solver_variables.h"
+
+/* The quadratures after the MODEL_NSOLVED solved states, in the common
+ * case: the rest of the states unless the binding says otherwise (a state
+ * that is neither, unused, comes after them). */
+#ifndef MODEL_NQUAD
+#define MODEL_NQUAD (MODEL_NSTATES - MODEL_NSOLVED)
+#endif
 
 /* Inputs that differ only by rounding continue a step (the contract): two
  * values are the same up to rounding within MODEL_CONTINUATION_ULPS units in
@@ -108,6 +116,20 @@ void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference 
  * MODEL_NSTATES - MODEL_NSOLVED, unless the parameters ask for more solved
  * states (a film with more Prony branches); fixed once the model is built. */
 void model_solver_split(const Model *m, int *n_solved, int *n_quad);
+/* The solver's state (its first n_solved entries) as a whole state, the
+ * quadratures at 0 (no rate depends on them); copies of constant size in
+ * the common case (inlined). */
+static inline int model_whole_state(const Model *m, const double *y, double whole[MODEL_NSTATES],
+                                            int *n_quad)
+{
+    int n_solved;
+    model_solver_split(m, &n_solved, n_quad);
+    memset(whole, 0, sizeof(double) * MODEL_NSTATES);
+    if (n_solved == MODEL_NSOLVED) memcpy(whole, y, sizeof(double) * MODEL_NSOLVED);
+    else memcpy(whole, y, sizeof(double) * (size_t)n_solved);
+    return n_solved;
+}
+
 /* Co-Simulation along a trajectory, the state referring to ref: the rates
  * of the solved states, their Jacobian (row-major), the quadratures' rates;
  * and, in any interface, the root functions (of the solved states, which

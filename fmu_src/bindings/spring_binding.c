@@ -1,6 +1,7 @@
 /* The LoadSpringDamper FMU's model hooks (model_api.h): a force element
  * with its inputs held from the instant they are set.  Its one state, the
- * work done on the platform, grows at F v. */
+ * work done on the platform, grows at F v.  Every other hook is
+ * model_defaults.h's. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -19,27 +20,6 @@ int model_build(const ModelParams *p, Model *m, char *msg, size_t len)
     return 0;
 }
 
-ModelInputs model_inputs_at(const ModelTrajectory *tr, double t)
-{
-    (void)t;
-    return tr->in;
-}
-
-int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs *given, double tick)
-{
-    (void)t, (void)tick;
-    /* both inputs are held: the same up to rounding, as every binding judges them */
-    return model_same_up_to_rounding(given->x, tr->in.x) && model_same_up_to_rounding(given->v, tr->in.v);
-}
-
-int model_input_starts_trajectory(unsigned vr)
-{
-    (void)vr;
-    return 0;
-}
-
-void model_inputs_as_set(ModelInputs *at, const ModelInputs *set) { *at = *set; }
-
 int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t len)
 {
     if (!isfinite(in->x)) return snprintf(msg, len, "input x = %g m is not finite", in->x), -1;
@@ -51,12 +31,6 @@ int model_check_inputs(const Model *m, const ModelInputs *in, char *msg, size_t 
     return 0;
 }
 
-int model_check_interval(const Model *m, const ModelTrajectory *tr, double t_from, double t_to, char *msg, size_t len)
-{
-    (void)t_from, (void)t_to;
-    return model_check_inputs(m, &tr->in, msg, len);
-}
-
 void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_NSTATES], ModelReference *ref)
 {
     (void)m, (void)in;
@@ -64,75 +38,19 @@ void model_initial_state(const Model *m, const ModelInputs *in, double y[MODEL_N
     ref->none = 0;
 }
 
-ModelReference model_reference_at(const ModelReference *current, const ModelInputs *in)
-{
-    (void)in;
-    return *current;
-}
-
-void model_reference_follow(ModelReference *ref, const ModelInputs *now) { (void)ref, (void)now; }
-ModelReference model_physical_reference(const ModelReference *current) { return *current; }
 void model_nominals(const Model *m, double nominal[MODEL_NSTATES])
 {
     (void)m;
     nominal[SP_W] = 1e-3; /* a millijoule: a newton over a millimetre */
 }
-void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference *from, const ModelReference *to)
-{
-    (void)m, (void)y, (void)from, (void)to;
-}
-int model_check_reference(const Model *m, const ModelReference *ref, char *msg, size_t len)
-{
-    (void)m;
-    if (ref->none != 0) return snprintf(msg, len, "its reference %d is not 0", ref->none), -1;
-    return 0;
-}
-
-void model_solver_split(const Model *m, int *n_solved, int *n_quad)
-{
-    (void)m;
-    *n_solved = MODEL_NSOLVED;
-    *n_quad = MODEL_NSTATES - MODEL_NSOLVED;
-}
-
-void model_rhs_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
-                      double *ydot)
-{
-    (void)t, (void)ref, (void)y;
-    ydot[SP_W] = force(m, &tr->in) * tr->in.v;
-}
-void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
-                           const double *y, double *J)
-{
-    (void)m, (void)tr, (void)t, (void)ref, (void)y;
-    J[0] = 0.0;
-}
-void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
-                            const double *y, double *rates)
-{
-    (void)m, (void)tr, (void)t, (void)ref, (void)y, (void)rates; /* no quadratures */
-}
-void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
-                 double *g)
-{
-    (void)m, (void)tr, (void)t, (void)ref, (void)y, (void)g; /* no roots */
-}
-int model_event(const Model *m, const ModelTrajectory *tr, double t, double rtol, double *y, ModelReference *ref)
-{
-    (void)m, (void)tr, (void)t, (void)rtol, (void)y, (void)ref;
-    return 0;
-}
-const char *model_root_name(int i)
-{
-    (void)i;
-    return "a root";
-}
 
 void model_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                  double *ydot)
 {
-    model_rhs_solved(m, tr, t, ref, y, ydot);
+    (void)t, (void)ref, (void)y;
+    ydot[SP_W] = force(m, &tr->in) * tr->in.v;
 }
+
 void model_rates_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
                           const double *y, double J[MODEL_NSTATES][MODEL_NSTATES],
                           double Jin[MODEL_NSTATES][MODEL_NINPUTS])
@@ -143,6 +61,7 @@ void model_rates_partials(const Model *m, const ModelTrajectory *tr, double t, c
     Jin[SP_W][SIN_X] = -m->k * v;
     Jin[SP_W][SIN_V] = F - m->c * v;
 }
+
 void model_outputs(const Model *m, const ModelTrajectory *tr, double t, const ModelInputs *now_inputs,
                    const ModelReference *ref, const double *y, ModelOutputs *out)
 {
@@ -152,6 +71,7 @@ void model_outputs(const Model *m, const ModelTrajectory *tr, double t, const Mo
     out->P = out->F * in->v;
     out->W = y[SP_W];
 }
+
 void model_outputs_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
                             const double *y, ModelOutputPartials *d)
 {
@@ -164,21 +84,13 @@ void model_outputs_partials(const Model *m, const ModelTrajectory *tr, double t,
     d->by_input[SIN_V].P = F - m->c * v;
     d->by_state[SP_W].W = 1.0;
 }
-void model_hold_state(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
-                      const double *y, ModelOutputPartials *d)
-{
-    (void)m, (void)tr, (void)t, (void)ref, (void)y, (void)d;
-}
+
+#define MODEL_HAS_SCALES
 void model_scales(const Model *m, const ModelInputs *in, const double *y, double *scale)
 {
     (void)y;
     /* the work of the force over a millimetre */
     scale[SP_W] = fmax(1e-3 * fabs(force(m, in)), 1e-9);
 }
-int model_warnings(const Model *m, const ModelOutputs *o, unsigned *flags, double t,
-                   void (*warn)(void *ctx, const char *text), void *ctx)
-{
-    (void)m, (void)o, (void)t, (void)warn, (void)ctx;
-    *flags = 0;
-    return 0;
-}
+
+#include "model_defaults.h"

@@ -494,6 +494,18 @@ int main(int argc, char **argv)
             fprintf(stderr, "the variable table: value references must increase from 1 (%s)\n", VARS[i].name);
             return 1;
         }
+    /* a real's declared type is its unit's, defined from MODEL_UNITS */
+    for (size_t i = 0; i < NVARS; ++i) {
+        if (VARS[i].type != VT_REAL) continue;
+        int defined = 0;
+        for (size_t u = 0; u < NUNITS; ++u) defined |= strcmp(UNITS[u].name, VARS[i].unit) == 0;
+        if (!defined) {
+            fprintf(stderr, "the variable table: %s has the unit \"%s\", which MODEL_UNITS does not define "
+                            "(a dimensionless real is \"1\", defined as U(\"1\", 0, 0, 0, 0, 0))\n",
+                    VARS[i].name, VARS[i].unit);
+            return 1;
+        }
+    }
     size_t indicators = 0;
     for (size_t i = 0; i < NVARS; ++i) indicators += VARS[i].group == VG_INDICATOR;
     if (indicators != MODEL_NEVENT_INDICATORS) {

@@ -38,13 +38,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from deasim.runtime.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path, shipped_models
 from fmi_driver import DISCARD, ERROR, OK, WARNING, Driver
 from hypothesis_profiles import examples
 
 DATA = default_fmu_path().parent
-MODELS = {"ConstantForceDEA": DATA / "ConstantForceDEA.fmu", "ConstantForceDEA_Load": DATA / "ConstantForceDEA_Load.fmu",
-          "LoadSpringDamper": DATA / "LoadSpringDamper.fmu"}
+MODELS = {model: DATA / f"{model}.fmu" for model in shipped_models()}  # fmu_src/models.txt
 INTERFACES = ("fmi2-cs", "fmi2-me", "fmi3-cs", "fmi3-me")
 CHILD_SECONDS = 120.0
 TINY = 5e-324  # the smallest positive double, a denormal

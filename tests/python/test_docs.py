@@ -25,7 +25,7 @@ def named_paths(text: str) -> set[str]:
     paths = set()
     for token in found:
         token = token.rstrip(".,;:")
-        if token.startswith(("http", "$", "-")) or "=" in token:
+        if token.startswith(("http", "$", "-")) or "=" in token or "<" in token:  # <name>: a placeholder
             continue
         first = token.split("/", 1)[0]
         if first in TOP and ("/" in token or Path(ROOT / token).suffix):

@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-from deasim.runtime.resources import default_parameters
+
+from deasim.runtime.resources import default_parameters, shipped_models
 
 CONTRACT_INPUTS = {"V_B": "V", "x": "m", "v": "m/s", "a": "m/s2"}
 CONTRACT_OUTPUTS = {"F_a": "N", "F_f": "N", "F_ve": "N", "F_em": "N", "F_s": "N", "q": "C", "V_DE": "V",
@@ -152,7 +153,7 @@ def test_model_structure_lists_exactly_the_inputs_each_output_depends_on(xml_roo
     assert [n for n in initial if n in outputs] == outputs
 
 
-@pytest.mark.parametrize("model", ["ConstantForceDEA", "ConstantForceDEA_Load", "LoadSpringDamper"])
+@pytest.mark.parametrize("model", shipped_models())
 @pytest.mark.parametrize("suffix", ["", "-fmi3"])
 def test_every_fmu_carries_its_documentation_and_licences(model, suffix):
     """documentation/index.html, generated from the variable table, names

@@ -30,11 +30,11 @@ from pathlib import Path
 
 import pytest
 
-from deasim.runtime.resources import default_fmu_path
+from deasim.runtime.resources import default_fmu_path, shipped_models
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = default_fmu_path().parent
-MODELS = ("ConstantForceDEA", "ConstantForceDEA_Load", "LoadSpringDamper")
+MODELS = shipped_models()  # fmu_src/models.txt
 PLATFORMS = {2: ("linux64", "win64"), 3: ("x86_64-linux", "x86_64-windows", "aarch64-linux")}
 WINDOWS_BOUND = 1e-8
 

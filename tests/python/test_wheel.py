@@ -19,7 +19,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 DIST = REPO / "build" / "dist"
-FMUS = ("ConstantForceDEA", "ConstantForceDEA_Load", "LoadSpringDamper")
+FMUS = tuple(line.split()[0] for line in (REPO / "fmu_src" / "models.txt").read_text().splitlines()
+             if line.strip() and not line.startswith("#"))  # the one list of models
 
 
 def the_wheel() -> Path:

@@ -17,7 +17,6 @@ from fmpy import read_model_description
 POSITION_MODEL = "ConstantForceDEA"
 LOAD_MODEL = "ConstantForceDEA_Load"
 SPRING_MODEL = "LoadSpringDamper"  # a second FMU for co-simulation with the load FMU
-MODELS = (POSITION_MODEL, LOAD_MODEL, SPRING_MODEL)
 ENV_FMU = "DEASIM_FMU"
 ENV_LOAD_FMU = "DEASIM_LOAD_FMU"
 ENV_OF = {POSITION_MODEL: ENV_FMU, LOAD_MODEL: ENV_LOAD_FMU}
@@ -37,10 +36,21 @@ def data_dir() -> Path:
     return Path(str(resources.files("deasim") / "data"))
 
 
+def shipped_models() -> tuple[str, ...]:
+    """The FMUs the package ships, from the project's one list of models
+    (fmu_src/models.txt, which ./build.sh copies into the package's data)."""
+    listing = data_dir() / "models.txt"
+    if not listing.exists():
+        return ()
+    lines = (line.split() for line in listing.read_text(encoding="utf-8").splitlines())
+    return tuple(fields[0] for fields in lines if fields and not fields[0].startswith("#"))
+
+
 def packaged_fmu(model: str = POSITION_MODEL, fmi: int = 2) -> Path:
     """The FMU of that model and FMI version shipped with the package."""
-    if model not in MODELS:
-        raise ValueError(f"unknown model {model!r}; the package ships {', '.join(MODELS)}")
+    models = shipped_models()
+    if models and model not in models:
+        raise ValueError(f"unknown model {model!r}; the package ships {', '.join(models)}")
     if fmi not in (2, 3):
         raise ValueError(f"fmi = {fmi!r}: FMI versions 2 and 3 are built")
     path = data_dir() / (f"{model}.fmu" if fmi == 2 else f"{model}-fmi3.fmu")
