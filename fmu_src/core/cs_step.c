@@ -120,12 +120,23 @@ static void restore_step_start(DynState *s, const StepStart *b)
     s->restart_pending = b->restart_pending, s->mode = b->mode;
 }
 
-InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstStepResult *result)
+/* A step refused or failed (FMI 2.0.4 4.2.2 fmi2Discard, FMI 3.0 4.2.4): the
+ * FMU stays exactly at the step's start; after a failed integration the
+ * next step restarts the solver there. */
+static InstStatus step_refused(Instance *c, int restart)
+{
+    if (restart) c->s.restart_pending = 1;
+    c->s.mode = MODE_STEP_FAILED;
+    return INST_DISCARD;
+}
+
+/* The step's arguments and what refuses it before any integration: its
+ * size, its start, the FMU's clock there, solver.h_max, stopTime and the
+ * inputs.  INST_OK with the step's ends on the FMU's clock. */
+static InstStatus check_step(Instance *c, const char *fn, double t, double h, double *clock_start, double *clock_end,
+                             InstStepResult *result)
 {
     DynState *s = &c->s;
-    result->early_return = 0;
-    result->terminate = 0;
-    result->last_successful_time = s->time;
     if (!(isfinite(h) && h > 0.0)) {
         LOG_ERR(c, "%s: communicationStepSize = %g is out of range: allowed range is (0, inf)", fn, h);
         return INST_ERROR;
@@ -141,136 +152,157 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
      * a running sum) give CVODE the same times and so get the same results.
      * The master's own times are what the FMU reports. */
     const double t_end = t + h;
-    const double clock_start = clock_tick(t), clock_end = clock_tick(t_end);
-    if (!(clock_end > clock_start)) {
+    *clock_start = clock_tick(t), *clock_end = clock_tick(t_end);
+    if (!(*clock_end > *clock_start)) {
         LOG_ERR(c, "%s: communicationStepSize = %s s is below the FMU's clock resolution at t = %s s", fn, TXT_NUM(h),
                 TXT_NUM(t));
         return INST_ERROR;
     }
     /* a largest internal step below the clock's resolution at the step's
      * end could not advance the time there (bounded work, docs/performance.md) */
-    if (s->solver.h_max > 0.0 && s->solver.h_max < core_clock_resolution(clock_end)) {
+    if (s->solver.h_max > 0.0 && s->solver.h_max < core_clock_resolution(*clock_end)) {
+        const double tick_end = core_clock_resolution(*clock_end);
         LOG_DISCARD(c, "%s at t = %s s refused: solver.h_max = %s s is below the FMU's clock resolution there, "
                        "2^-40 max(1, |t|) = %s s: internal steps that short cannot advance the time; allowed is 0 "
                        "(no limit) or h_max >= %s s up to this step's end",
-                    fn, TXT_NUM(s->time), TXT_NUM(s->solver.h_max), TXT_NUM(core_clock_resolution(clock_end)),
-                    TXT_NUM(core_clock_resolution(clock_end)));
-        s->mode = MODE_STEP_FAILED;
-        return INST_DISCARD;
+                    fn, TXT_NUM(s->time), TXT_NUM(s->solver.h_max), TXT_NUM(tick_end), TXT_NUM(tick_end));
+        return step_refused(c, 0);
     }
     if (s->stop_time_defined && t_end > s->stop_time + 1e-9 * fmax(1.0, fabs(s->stop_time))) {
         LOG_DISCARD(c, "%s: the step to t = %s s goes past stopTime = %s s", fn, TXT_NUM(t_end), TXT_NUM(s->stop_time));
         s->terminated = 1;
-        s->mode = MODE_STEP_FAILED;
         result->terminate = 1;
-        return INST_DISCARD;
+        return step_refused(c, 0);
     }
     if (model_check_inputs(&c->model, &s->inputs, c->msg, sizeof c->msg) != 0) {
         LOG_DISCARD(c, "%s at t = %s s refused: %s", fn, TXT_NUM(s->time), c->msg);
-        s->mode = MODE_STEP_FAILED;
-        return INST_DISCARD;
+        return step_refused(c, 0);
     }
-    /* the inputs start a new trajectory here, or continue the last one */
+    return INST_OK;
+}
+
+/* The step's trajectory: the last one if the inputs continue it, else a
+ * new one from the step's start, inside the domain to the step's end; on a
+ * new one the physical state is re-expressed for it and the solver
+ * restarts. */
+static InstStatus start_trajectory(Instance *c, const char *fn, double clock_start, double clock_end,
+                                   ModelTrajectory *tr)
+{
+    DynState *s = &c->s;
     const int continuous = !s->restart_pending && continue_last_step(s, clock_start);
-    const ModelTrajectory tr = continuous ? s->traj : (ModelTrajectory){clock_start, s->inputs};
-    if (model_check_interval(&c->model, &tr, clock_start, clock_end, c->msg, sizeof c->msg) != 0) {
+    *tr = continuous ? s->traj : (ModelTrajectory){clock_start, s->inputs};
+    if (model_check_interval(&c->model, tr, clock_start, clock_end, c->msg, sizeof c->msg) != 0) {
         LOG_DISCARD(c, "%s at t = %s s refused: %s", fn, TXT_NUM(s->time), c->msg);
-        s->mode = MODE_STEP_FAILED;
-        return INST_DISCARD;
+        return step_refused(c, 0);
     }
-    c->ctx->traj = tr;
-    const SolverLimits lim = s->solver; /* SolverParams is SolverLimits (model_api.h) */
-    if (!continuous) {
-        /* the physical state is continuous across a jump of the inputs:
-         * re-express it for the new start, and let the model see whether
-         * the jump is an event of its own (a contact that ends) */
-        const ModelReference start = model_reference_at(&s->ref, &tr.in);
-        model_rebase(&c->model, s->y, &s->ref, &start);
-        s->ref = start;
-        if (model_event(&c->model, &tr, clock_start, s->rtol, s->y, &s->ref))
-            LOG_EVENT(c, "t = %s s: an event of the model at the inputs' jump", TXT_NUM(s->time));
-        if (restart_solver(c, fn, clock_start, s->y, &s->ref, &lim) != INST_OK) return INST_ERROR;
-        LOG_RESTART(c, "t = %s s: solver restarted (inputs discontinuous or state restored)", TXT_NUM(s->time));
-        s->restart_pending = 0;
-    }
+    c->ctx->traj = *tr;
+    if (continuous) return INST_OK;
+    /* the physical state is continuous across a jump of the inputs:
+     * re-express it for the new start, and let the model see whether the
+     * jump is an event of its own (a contact that ends) */
+    const ModelReference start = model_reference_at(&s->ref, &tr->in);
+    model_rebase(&c->model, s->y, &s->ref, &start);
+    s->ref = start;
+    if (model_event(&c->model, tr, clock_start, s->rtol, s->y, &s->ref))
+        LOG_EVENT(c, "t = %s s: an event of the model at the inputs' jump", TXT_NUM(s->time));
+    if (restart_solver(c, fn, clock_start, s->y, &s->ref, &s->solver) != INST_OK) return INST_ERROR;
+    LOG_RESTART(c, "t = %s s: solver restarted (inputs discontinuous or state restored)", TXT_NUM(s->time));
+    s->restart_pending = 0;
+    return INST_OK;
+}
+
+/* Where the integration of a step ended. */
+typedef struct {
     double y[MODEL_NSTATES];
-    memcpy(y, s->y, sizeof y); /* the solver advances a copy: s->y stays for a failed step */
-    ModelReference ref = s->ref;
-    double t_reached = clock_end;
-    int root = -1, events = 0, restart_next = 0;
-    /* solver.max_steps bounds the internal steps of the whole doStep, the
-     * advances between the model's events together */
+    ModelReference ref;
+    double t_reached;
+    int root;         /* the root that ended it, or -1 */
+    int restart_next; /* an event at the step's end changed the state */
+} StepEnd;
+
+/* Integrates the step on its trajectory from s->y (a copy: s->y stays for
+ * a failed step), through the model's events inside it, to its end or an
+ * early return's root.  solver.max_steps bounds the internal steps of the
+ * whole doStep, the advances between the events together. */
+static InstStatus integrate_step(Instance *c, const char *fn, const ModelTrajectory *tr, double t, double h,
+                                 double clock_start, double clock_end, StepEnd *e)
+{
+    DynState *s = &c->s;
+    const SolverLimits lim = s->solver; /* SolverParams is SolverLimits (model_api.h) */
+    memcpy(e->y, s->y, sizeof e->y);
+    e->ref = s->ref;
+    e->restart_next = 0;
+    int events = 0;
     const long steps_at_start = solver_stats(c->solver).steps;
     long budget = lim.max_steps;
     for (;;) {
-        t_reached = clock_end;
-        root = -1;
+        e->t_reached = clock_end;
+        e->root = -1;
         solver_set_step_budget(c->solver, budget);
-        const double horizon = lookahead_horizon(c, &tr, clock_start, clock_end);
-        if (solver_advance(c->solver, clock_end, horizon, y, &t_reached, &root, c->msg, sizeof c->msg) != 0) {
-            /* the FMU stays exactly at the start of the failed step */
-            s->restart_pending = 1;
-            s->mode = MODE_STEP_FAILED;
+        const double horizon = lookahead_horizon(c, tr, clock_start, clock_end);
+        if (solver_advance(c->solver, clock_end, horizon, e->y, &e->t_reached, &e->root, c->msg, sizeof c->msg) != 0) {
             LOG_DISCARD(c, "%s from t = %s s with h = %s s failed: %s; the FMU stays at t = %s s, retry with a "
                            "smaller step or looser solver limits",
                         fn, TXT_NUM(s->time), TXT_NUM(h), c->msg, TXT_NUM(s->time));
-            return INST_DISCARD;
+            return step_refused(c, 1);
         }
-        if (!(root >= 0 && root < MODEL_NEVENT_ROOTS)) break;
+        if (!(e->root >= 0 && e->root < MODEL_NEVENT_ROOTS)) return INST_OK;
         /* an event of the model inside the step: the state updated there
          * (an impact, the start or end of a contact) and the solver
          * restarted from it; the step goes on to its end */
         if (++events > INST_MAX_EVENTS_PER_STEP) {
-            s->restart_pending = 1;
-            s->mode = MODE_STEP_FAILED;
             LOG_DISCARD(c, "%s from t = %s s with h = %s s refused: more than %d events of the model within the step "
                            "(t = %s s, %s): the FMU stays at t = %s s",
                         fn, TXT_NUM(s->time), TXT_NUM(h), INST_MAX_EVENTS_PER_STEP,
-                        TXT_NUM(t + (t_reached - clock_start)), model_root_name(root), TXT_NUM(s->time));
-            return INST_DISCARD;
+                        TXT_NUM(t + (e->t_reached - clock_start)), model_root_name(e->root), TXT_NUM(s->time));
+            return step_refused(c, 1);
         }
-        const int changed = model_event(&c->model, &tr, t_reached, s->rtol, y, &ref);
-        LOG_EVENT(c, "t = %s s: %s%s", TXT_NUM(t + (t_reached - clock_start)), model_root_name(root),
+        const int changed = model_event(&c->model, tr, e->t_reached, s->rtol, e->y, &e->ref);
+        LOG_EVENT(c, "t = %s s: %s%s", TXT_NUM(t + (e->t_reached - clock_start)), model_root_name(e->root),
                   changed ? "" : " (no change)");
-        if (t_reached >= clock_end) {
-            restart_next = changed; /* at the step's end: the next step starts from the new state */
-            break;
+        if (e->t_reached >= clock_end) {
+            e->restart_next = changed; /* at the step's end: the next step starts from the new state */
+            return INST_OK;
         }
         budget = lim.max_steps - (solver_stats(c->solver).steps - steps_at_start);
         if (budget < 1) {
-            s->restart_pending = 1;
-            s->mode = MODE_STEP_FAILED;
             LOG_DISCARD(c, "%s from t = %s s with h = %s s failed: it needed more than solver.max_steps = %d internal "
                            "steps across %d events of the model; the FMU stays at t = %s s",
                         fn, TXT_NUM(s->time), TXT_NUM(h), lim.max_steps, events, TXT_NUM(s->time));
-            return INST_DISCARD;
+            return step_refused(c, 1);
         }
-        if (restart_solver(c, fn, t_reached, y, &ref, &lim) != INST_OK) return INST_ERROR;
+        if (restart_solver(c, fn, e->t_reached, e->y, &e->ref, &lim) != INST_OK) return INST_ERROR;
     }
-    const int early = root >= MODEL_NEVENT_ROOTS && t_reached < clock_end;
-    /* the step's end is taken only if the state and every output are finite:
-     * an overflow is the model leaving its domain, and the FMU stays at the
-     * step's start as for any other refused step.  The end is written into
-     * the state and put back as it was if refused (the rare case): a copy of
-     * what a step changes, not of the whole state twice */
+}
+
+/* The step's end is taken only if the state and every output are finite:
+ * an overflow is the model leaving its domain, and the FMU stays at the
+ * step's start as for any other refused step.  The end is written into the
+ * state and put back as it was if refused (the rare case): a copy of what a
+ * step changes, not of the whole state twice. */
+static InstStatus finish_step(Instance *c, const char *fn, const ModelTrajectory *tr, double t, double h,
+                              double clock_start, double clock_end, const StepEnd *e, InstStepResult *result)
+{
+    DynState *s = &c->s;
+    const int early = e->root >= MODEL_NEVENT_ROOTS && e->t_reached < clock_end;
     const StepStart before = step_start_of(s);
-    memcpy(s->y, y, sizeof y);
-    const ModelInputs at_end = model_inputs_at(&tr, t_reached);
-    s->ref = model_reference_at(&ref, &at_end);
-    s->restart_pending = restart_next;
-    s->time = early ? t + (t_reached - clock_start) : t_end;
+    memcpy(s->y, e->y, sizeof e->y);
+    const ModelInputs at_end = model_inputs_at(tr, e->t_reached);
+    s->ref = model_reference_at(&e->ref, &at_end);
+    s->restart_pending = e->restart_next;
+    s->time = early ? t + (e->t_reached - clock_start) : t + h;
     s->last_successful_time = s->time;
-    s->traj = tr;
-    s->last_h = t_reached - clock_start;
-    s->tau_out = t_reached - tr.t0;
+    s->traj = *tr;
+    s->last_h = e->t_reached - clock_start;
+    s->tau_out = e->t_reached - tr->t0;
     s->mode = MODE_STEP_COMPLETE;
     int bad = -1;
     for (int i = 0; i < MODEL_NSTATES; ++i)
-        if (!isfinite(y[i]) && bad < 0) bad = i;
+        if (!isfinite(e->y[i]) && bad < 0) bad = i;
     ModelOutputs out;
     SolverCounters counters;
     if (bad >= 0) {
-        snprintf(c->msg, sizeof c->msg, "the solver state %d = %g is not finite at the step's end", bad, y[bad]);
+        snprintf(c->msg, sizeof c->msg, "the solver state %d = %g is not finite at the step's end", bad, e->y[bad]);
     } else if (core_compute_outputs_checked(c, s, &out, &counters, 1, c->msg, sizeof c->msg) == 0) {
         /* (the inputs at the end were checked with the step's interval) */
         s->outputs = out;
@@ -279,17 +311,30 @@ InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstSte
         s->stale_warned = 0;
         if (early) {
             result->early_return = 1;
-            LOG_EVENT(c, "t = %s s: early return, %s", TXT_NUM(s->time), model_root_name(root));
+            LOG_EVENT(c, "t = %s s: early return, %s", TXT_NUM(s->time), model_root_name(e->root));
         }
         result->last_successful_time = s->time;
         return core_check_warnings(c, s->time);
     }
     restore_step_start(s, &before);
-    s->restart_pending = 1;
-    s->mode = MODE_STEP_FAILED;
     LOG_DISCARD(c, "%s from t = %s s with h = %s s refused: %s; the FMU stays at t = %s s", fn, TXT_NUM(s->time),
                 TXT_NUM(h), c->msg, TXT_NUM(s->time));
-    return INST_DISCARD;
+    return step_refused(c, 1);
+}
+
+InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstStepResult *result)
+{
+    result->early_return = 0;
+    result->terminate = 0;
+    result->last_successful_time = c->s.time;
+    double clock_start, clock_end;
+    ModelTrajectory tr;
+    StepEnd end;
+    InstStatus st = check_step(c, fn, t, h, &clock_start, &clock_end, result);
+    if (st == INST_OK) st = start_trajectory(c, fn, clock_start, clock_end, &tr);
+    if (st == INST_OK) st = integrate_step(c, fn, &tr, t, h, clock_start, clock_end, &end);
+    if (st == INST_OK) st = finish_step(c, fn, &tr, t, h, clock_start, clock_end, &end, result);
+    return st;
 }
 
 double inst_last_successful_time(const Instance *c) { return c->s.last_successful_time; }
