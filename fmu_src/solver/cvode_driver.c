@@ -320,6 +320,69 @@ static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
     return 0;
 }
 
+/* The outcome of one internal step (internal_step). */
+enum { STEP_TAKEN = 0, STEP_FAILED = -1, STEP_LOST_POLYNOMIAL = -2 };
+
+/* One internal step of CVODE towards t_end (CV_ONE_STEP, the stop time set
+ * by the caller), the steps of the advance counted against max_steps: the
+ * step's end in *t_ret and CVODE's flag in *flag, the solver's times and its
+ * polynomial brought up to date.  STEP_TAKEN, STEP_FAILED with the message,
+ * or STEP_LOST_POLYNOMIAL. */
+static int internal_step(Solver *s, double t_end, long *steps, double *t_ret, int *flag, char *msg, size_t msg_len)
+{
+    if (++*steps > s->max_steps) {
+        snprintf(msg, msg_len,
+                 "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped at t = %s s",
+                 s->max_steps, TXT_NUM(s->t_returned));
+        return STEP_FAILED;
+    }
+    sunrealtype t_cvode = s->t_returned;
+    *flag = CVode(s->cvode, t_end, s->y, &t_cvode, CV_ONE_STEP);
+    refresh_stats(s);
+    if (*flag < 0) {
+        snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", TXT_NUM((double)t_cvode), *flag,
+                 s->message[0] ? s->message : "no message");
+        return STEP_FAILED;
+    }
+    if (!((double)t_cvode > s->t_returned)) {
+        /* a step that does not move the time (t + h == t) would be repeated
+         * until max_steps: end the advance at once instead */
+        sunrealtype h_last = 0.0;
+        CVodeGetLastStep(s->cvode, &h_last);
+        snprintf(msg, msg_len,
+                 "the solver made no progress at t = %s s: its internal step h = %s s no longer advances the time "
+                 "(t + h == t)",
+                 TXT_NUM(s->t_returned), TXT_NUM((double)h_last));
+        return STEP_FAILED;
+    }
+    sunrealtype t_current = t_cvode;
+    CVodeGetCurrentTime(s->cvode, &t_current);
+    *t_ret = (double)t_cvode;
+    s->t_returned = *t_ret;
+    const double t_was = s->t_solver;
+    s->t_solver = fmax((double)t_current, *t_ret);
+    if (s->t_solver != t_was && capture_polynomial(s) != 0) return STEP_LOST_POLYNOMIAL;
+    return STEP_TAKEN;
+}
+
+/* A root CVODE returned at t_ret: it ends the advance if it is by t_end,
+ * else the advance that reaches it reports it. */
+static void take_root(Solver *s, double t_ret, double t_end, double *t_stop, int *root)
+{
+    int found[SOLVER_MAX_ROOTS] = {0};
+    CVodeGetRootInfo(s->cvode, found);
+    int first = -1;
+    for (int i = 0; i < s->problem.n_roots && first < 0; ++i)
+        if (found[i] != 0) first = i;
+    if (t_ret <= t_end) {
+        *t_stop = t_ret;
+        *root = first;
+    } else {
+        s->pending_root = first;
+        s->t_pending_root = t_ret;
+    }
+}
+
 int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t_reached, int *root, char *msg,
                    size_t msg_len)
 {
@@ -352,56 +415,15 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
          * t_end the stop time makes the last step land on t_end exactly */
         long steps = 0;
         do {
-            if (++steps > s->max_steps) {
-                snprintf(msg, msg_len,
-                         "the solver failed: it needed more than solver.max_steps = %ld internal steps, stopped at t "
-                         "= %s s",
-                         s->max_steps, TXT_NUM(s->t_returned));
-                return -1;
-            }
-            sunrealtype t_ret = s->t_returned;
-            flag = CVode(s->cvode, t_end, s->y, &t_ret, CV_ONE_STEP);
-            refresh_stats(s);
-            if (flag < 0) {
-                snprintf(msg, msg_len, "the solver failed at t = %s s (flag %d): %s", TXT_NUM((double)t_ret), flag,
-                         s->message[0] ? s->message : "no message");
-                return -1;
-            }
-            if (!((double)t_ret > s->t_returned)) {
-                /* a step that does not move the time (t + h == t) would be
-                 * repeated until max_steps: end the advance at once instead */
-                sunrealtype h_last = 0.0;
-                CVodeGetLastStep(s->cvode, &h_last);
-                snprintf(msg, msg_len,
-                         "the solver made no progress at t = %s s: its internal step h = %s s no longer advances the "
-                         "time (t + h == t)",
-                         TXT_NUM(s->t_returned), TXT_NUM((double)h_last));
-                return -1;
-            }
-            sunrealtype t_cv = t_ret;
-            CVodeGetCurrentTime(s->cvode, &t_cv);
-            s->t_returned = (double)t_ret;
-            const double t_was = s->t_solver;
-            s->t_solver = fmax((double)t_cv, (double)t_ret);
-            if (s->t_solver != t_was && capture_polynomial(s) != 0) goto interpolation_failed;
-            if (flag == CV_ROOT_RETURN) {
-                int found[SOLVER_MAX_ROOTS] = {0};
-                CVodeGetRootInfo(s->cvode, found);
-                int first = -1;
-                for (int i = 0; i < s->problem.n_roots && first < 0; ++i)
-                    if (found[i] != 0) first = i;
-                if ((double)t_ret <= t_end) {
-                    t_stop = (double)t_ret;
-                    *root = first;
-                } else { /* past t_end: reported by the advance that reaches it */
-                    s->pending_root = first;
-                    s->t_pending_root = (double)t_ret;
-                }
-            }
-            const double upto = fmin((double)t_ret, t_stop);
+            double t_ret;
+            const int taken = internal_step(s, t_end, &steps, &t_ret, &flag, msg, msg_len);
+            if (taken == STEP_FAILED) return -1;
+            if (taken == STEP_LOST_POLYNOMIAL) goto interpolation_failed;
+            if (flag == CV_ROOT_RETURN) take_root(s, t_ret, t_end, &t_stop, root);
+            const double upto = fmin(t_ret, t_stop);
             if (upto > t_prev && integrate_quadratures(s, t_prev, upto, q) != 0) goto interpolation_failed;
             t_prev = fmax(t_prev, upto);
-            landed = flag != CV_ROOT_RETURN && (double)t_ret == t_stop && s->t_solver == t_stop;
+            landed = flag != CV_ROOT_RETURN && t_ret == t_stop && s->t_solver == t_stop;
         } while (t_prev < t_stop && flag != CV_ROOT_RETURN);
     } else if (t_stop > t_prev) {
         /* CVODE has already stepped past: the quadratures on its polynomial */
