@@ -344,6 +344,94 @@ def add_global_options(p: argparse.ArgumentParser, defaults: bool) -> None:
                    help="a failure prints its traceback (otherwise one line and exit status 1)")
 
 
+def _common(sp: argparse.ArgumentParser) -> None:
+    """The options every run command takes."""
+    sp.add_argument("--param", action="append", metavar="NAME=VALUE", help="set one FMU parameter (repeatable)")
+    sp.add_argument("--params", metavar="FILE.json", help="parameters in the form of parameters.json")
+    sp.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _add_run_commands(sub: Any) -> None:
+    """run, demo, paper, reference, crosscheck: the seed's scenarios and experiments."""
+    r = sub.add_parser("run", help="run a named scenario: " + "; ".join(f"{k} ({v.title})" for k, v in all_scenarios().items()))
+    r.add_argument("name")
+    r.add_argument("--out", default="out", help="output folder (default: out/)")
+    _common(r)
+    r.set_defaults(func=cmd_run)
+
+    d = sub.add_parser("demo", help="the seed's work cycles and thrust at the defaults, figures and the claims table")
+    d.add_argument("--out", default="out/demo")
+    _common(d)
+    d.set_defaults(func=cmd_demo)
+
+    pa = sub.add_parser("paper", help="every experiment of the seed: one PNG per figure, CSVs, index.html")
+    pa.add_argument("--out", default="out/paper")
+    _common(pa)
+    pa.set_defaults(func=cmd_paper)
+
+    ref = sub.add_parser("reference", help="compare the scenarios with the committed references (deasim/data/reference/*.csv) (--update rewrites them)")
+    ref.add_argument("names", nargs="*", help="scenarios (default: all)")
+    ref.add_argument("--update", action="store_true", help="regenerate the reference CSVs on purpose")
+    ref.set_defaults(func=cmd_reference)
+
+    cc = sub.add_parser("crosscheck", help="write an FMI cross-check folder another tool can replay")
+    cc.add_argument("dir")
+    cc.add_argument("--step", type=float, default=0.01, help="communication step (s)")
+    cc.set_defaults(func=cmd_crosscheck)
+
+
+def _add_design_command(sub: Any) -> None:
+    """design: the compliant frame for a flat thrust."""
+    ds = sub.add_parser("design", help="design the compliant frame for a flat thrust and dimension its hinges")
+    ds.add_argument("--voltage", type=float, default=6000.0, help="V (default 6000, as in the seed)")
+    ds.add_argument("--range", type=float, nargs=2, default=(19.0, 33.0), metavar=("X_MIN", "X_MAX"), help="mm")
+    ds.add_argument("--speed", type=float, default=0.8, help="peak speed of the opening, mm/s (default 0.8)")
+    ds.add_argument("--state", default="on", help="on (opening under voltage) or off (closing at 0 V)")
+    ds.add_argument("--target", type=float, default=None, help="thrust to aim at, N (default: free)")
+    ds.add_argument("--min-thrust", type=float, default=None, help="keep F_a >= this over the range, N")
+    ds.add_argument("--max-link", type=float, default=60.0, help="longest link, mm (default 60)")
+    ds.add_argument("--allowable", type=float, default=1000.0, help="allowable bending stress, MPa (default 1000)")
+    ds.add_argument("--maxiter", type=int, default=60, help="generations of the global search")
+    ds.add_argument("--params", metavar="FILM.json", help="film parameters (default: the FMU's)")
+    ds.add_argument("--param", action="append", metavar="NAME=VALUE")
+    ds.add_argument("--out", required=True, metavar="FRAME.json")
+    ds.set_defaults(func=cmd_design)
+
+
+def _add_sweep_command(sub: Any) -> None:
+    """sweep: parameter sweeps and Monte Carlo studies on Dask."""
+    sw = sub.add_parser("sweep", help="parameter sweep or Monte Carlo study on Dask")
+    sw.add_argument("spec", metavar="SPEC.json")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler (default: a local cluster)")
+    sw.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core)")
+    sw.add_argument("--out", required=True, metavar="RESULTS")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.add_argument("--speedup", action="store_true", help="run again with 1 worker and print the speed-up")
+    sw.add_argument("--params", metavar="FILE.json", help="base parameters over the SPEC's (a film from deasim identify)")
+    sw.add_argument("--param", action="append", metavar="NAME=VALUE", help="one base parameter (repeatable)")
+    sw.set_defaults(func=cmd_sweep)
+
+
+def _add_fit_command(sub: Any) -> None:
+    """fit: the film from measured force data on the seed's rig."""
+    ft = sub.add_parser("fit", help="identify the film's constants from measured force data (seed eq. 40, refined)")
+    ft.add_argument("--elastic", required=True, metavar="FAST.csv", help="the fast (10 mm/s) ramp-hold test")
+    ft.add_argument("--relaxation", required=True, metavar="RAMPHOLD.csv", help="a slower ramp-hold test")
+    ft.add_argument("--validate", action="append", metavar="MORE.csv", help="a test to predict (repeatable)")
+    ft.add_argument("--param", action="append", metavar="NAME=VALUE", help="geometry or a fixed constant")
+    ft.add_argument("--starts", type=int, default=4, help="starts of the joint refinement (default 4)")
+    ft.add_argument("--out", required=True, metavar="FITTED.json")
+    ft.set_defaults(func=cmd_fit)
+
+
+def _add_bench_command(sub: Any) -> None:
+    """bench: the cost of a step."""
+    b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
+    b.add_argument("--repeats", type=int, default=5)
+    b.add_argument("--fit", action="store_true", help="also time a whole fit of the acceptance size")
+    b.set_defaults(func=cmd_bench)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="deasim", description="Constant-force DEA simulations through the ConstantForceDEA FMU")
     from deasim import __version__
@@ -360,80 +448,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub.add_parser = add_with_globals  # type: ignore[method-assign]
 
-    def common(sp: argparse.ArgumentParser) -> None:
-        sp.add_argument("--param", action="append", metavar="NAME=VALUE", help="set one FMU parameter (repeatable)")
-        sp.add_argument("--params", metavar="FILE.json", help="parameters in the form of parameters.json")
-        sp.add_argument("--quiet", action="store_true", help="no progress bar")
-
-    r = sub.add_parser("run", help="run a named scenario: " + "; ".join(f"{k} ({v.title})" for k, v in all_scenarios().items()))
-    r.add_argument("name")
-    r.add_argument("--out", default="out", help="output folder (default: out/)")
-    common(r)
-    r.set_defaults(func=cmd_run)
-
-    d = sub.add_parser("demo", help="the seed's work cycles and thrust at the defaults, figures and the claims table")
-    d.add_argument("--out", default="out/demo")
-    common(d)
-    d.set_defaults(func=cmd_demo)
-
-    pa = sub.add_parser("paper", help="every experiment of the seed: one PNG per figure, CSVs, index.html")
-    pa.add_argument("--out", default="out/paper")
-    common(pa)
-    pa.set_defaults(func=cmd_paper)
-
-    ref = sub.add_parser("reference", help="compare the scenarios with the committed references (deasim/data/reference/*.csv) (--update rewrites them)")
-    ref.add_argument("names", nargs="*", help="scenarios (default: all)")
-    ref.add_argument("--update", action="store_true", help="regenerate the reference CSVs on purpose")
-    ref.set_defaults(func=cmd_reference)
-
-    cc = sub.add_parser("crosscheck", help="write an FMI cross-check folder another tool can replay")
-    cc.add_argument("dir")
-    cc.add_argument("--step", type=float, default=0.01, help="communication step (s)")
-    cc.set_defaults(func=cmd_crosscheck)
-
-    ds = sub.add_parser("design", help="design the compliant frame for a flat thrust and dimension its hinges")
-    ds.add_argument("--voltage", type=float, default=6000.0, help="V (default 6000, as in the seed)")
-    ds.add_argument("--range", type=float, nargs=2, default=(19.0, 33.0), metavar=("X_MIN", "X_MAX"), help="mm")
-    ds.add_argument("--speed", type=float, default=0.8, help="peak speed of the opening, mm/s (default 0.8)")
-    ds.add_argument("--state", default="on", help="on (opening under voltage) or off (closing at 0 V)")
-    ds.add_argument("--target", type=float, default=None, help="thrust to aim at, N (default: free)")
-    ds.add_argument("--min-thrust", type=float, default=None, help="keep F_a >= this over the range, N")
-    ds.add_argument("--max-link", type=float, default=60.0, help="longest link, mm (default 60)")
-    ds.add_argument("--allowable", type=float, default=1000.0, help="allowable bending stress, MPa (default 1000)")
-    ds.add_argument("--maxiter", type=int, default=60, help="generations of the global search")
-    ds.add_argument("--params", metavar="FILM.json", help="film parameters (default: the FMU's)")
-    ds.add_argument("--param", action="append", metavar="NAME=VALUE")
-    ds.add_argument("--out", required=True, metavar="FRAME.json")
-    ds.set_defaults(func=cmd_design)
-
-    sw = sub.add_parser("sweep", help="parameter sweep or Monte Carlo study on Dask")
-    sw.add_argument("spec", metavar="SPEC.json")
-    sw.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler (default: a local cluster)")
-    sw.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core)")
-    sw.add_argument("--out", required=True, metavar="RESULTS")
-    sw.add_argument("--quiet", action="store_true", help="no progress bar")
-    sw.add_argument("--speedup", action="store_true", help="run again with 1 worker and print the speed-up")
-    sw.add_argument("--params", metavar="FILE.json", help="base parameters over the SPEC's (a film from deasim identify)")
-    sw.add_argument("--param", action="append", metavar="NAME=VALUE", help="one base parameter (repeatable)")
-    sw.set_defaults(func=cmd_sweep)
-
-    ft = sub.add_parser("fit", help="identify the film's constants from measured force data (seed eq. 40, refined)")
-    ft.add_argument("--elastic", required=True, metavar="FAST.csv", help="the fast (10 mm/s) ramp-hold test")
-    ft.add_argument("--relaxation", required=True, metavar="RAMPHOLD.csv", help="a slower ramp-hold test")
-    ft.add_argument("--validate", action="append", metavar="MORE.csv", help="a test to predict (repeatable)")
-    ft.add_argument("--param", action="append", metavar="NAME=VALUE", help="geometry or a fixed constant")
-    ft.add_argument("--starts", type=int, default=4, help="starts of the joint refinement (default 4)")
-    ft.add_argument("--out", required=True, metavar="FITTED.json")
-    ft.set_defaults(func=cmd_fit)
-
+    _add_run_commands(sub)
+    _add_design_command(sub)
+    _add_sweep_command(sub)
+    _add_fit_command(sub)
     from deasim.film.commands import add_commands as add_film_commands
 
     add_film_commands(sub)
-
-    b = sub.add_parser("bench", help="cost of fmi2DoStep on the default work cycle")
-    b.add_argument("--repeats", type=int, default=5)
-    b.add_argument("--fit", action="store_true", help="also time a whole fit of the acceptance size")
-    b.set_defaults(func=cmd_bench)
+    _add_bench_command(sub)
     return p
 
 

@@ -287,6 +287,61 @@ def rms_report(sim: Simulator, film: dict[str, float], data: Sequence[Measuremen
     return out
 
 
+def _seed_prony_step(sim: Simulator, ogden: dict[str, float], rh: Measurement) -> dict[str, float]:
+    """The seed's step 2: the Prony constants by eq. (40) on the ramp-hold
+    test, Ogden fixed."""
+    head = to_z({**ogden, "prony.c1": 0.3, "prony.c2": 0.3, "prony.nu1": 1.0, "prony.nu2": 0.1})[:4]
+
+    def resid_prony(w: np.ndarray) -> np.ndarray:
+        try:
+            return (sim.force(rh, from_z(np.concatenate([head, w]))) - rh.F) / np.ptp(rh.F)
+        except FMUError:
+            return np.full(rh.t.size, 1e3)
+
+    w0 = to_z({**ogden, "prony.c1": 0.4, "prony.c2": 0.3, "prony.nu1": 1.0, "prony.nu2": 0.05})[4:]
+    # finite-difference steps well above the solver's noise (CVODE at 1e-9)
+    r2 = least_squares(resid_prony, w0, bounds=(Z_BOUNDS[0][4:], Z_BOUNDS[1][4:]), x_scale="jac", max_nfev=60,
+                       diff_step=1e-4)
+    return from_z(np.concatenate([head, r2.x]))
+
+
+def _refine_from_starts(job: RefineJob, z_starts: list[np.ndarray], start_method: str | None) -> tuple[list, int]:
+    """The joint refinement from each start, in a process pool of the
+    machine's cores: the results and the number of processes."""
+    import multiprocessing as mp
+
+    workers = max(1, min(len(z_starts), mp.cpu_count() or 1))
+    if workers == 1:
+        return [job(z) for z in z_starts], 1
+    with mp.get_context(start_method).Pool(workers) as pool:
+        return pool.map(job, z_starts), workers
+
+
+def _standard_errors(best: Any, keys: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """s^2 (J^T J)^-1 in z, mapped to the constants (delta method): their
+    standard errors and correlations."""
+    J = best.jac
+    n_res, n_par = J.shape
+    s2 = 2 * best.cost / max(n_res - n_par, 1)
+    try:
+        cov_z = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        cov_z = np.full((n_par, n_par), np.nan)
+    values = params_of(best.x)
+    base = np.array([values[k] for k in keys])
+    D = np.empty((n_par, n_par))
+    for a in range(n_par):
+        dz = np.zeros(n_par)
+        dz[a] = 1e-6
+        D[:, a] = (np.array([params_of(best.x + dz)[k] for k in keys]) - base) / 1e-6
+    cov = D @ cov_z @ D.T
+    # residuals were divided by range*sqrt(n); the fit's s2 carries that scale
+    se = np.sqrt(np.maximum(np.diag(cov), 0))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(se, se)
+    return se, corr
+
+
 def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[Measurement] = (),
              fixed: dict[str, Any] | None = None, fmu: str | Path | None = None, starts: int = 4, seed: int = 0,
              thin_to_hz: float = 5.0, start_method: str | None = None) -> FitResult:
@@ -302,44 +357,24 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         stages[name] = now - clock[0]
         clock[0] = now
 
+    def thin(m: Measurement) -> Measurement:
+        rate = 1.0 / float(np.median(np.diff(m.t)))
+        return m.thinned(int(max(1, round(rate / thin_to_hz))))
+
     fixed = dict(fixed or {})
     sim = Simulator(fixed, fmu)
     try:
         geom = {n: float(sim.act.parameter_value(n)) if n not in fixed else float(fixed[n])
                 for n in ("film.x_ref", "film.y_ref", "film.z_ref", "film.lambda_p", "film.eps_r", "elec.R_E", "elec.R_L")}
         fit_data = [elastic, relaxation]
-
-        def thin(m: Measurement) -> Measurement:
-            rate = 1.0 / float(np.median(np.diff(m.t)))
-            return m.thinned(int(max(1, round(rate / thin_to_hz))))
-
         thin_data = [thin(m) for m in fit_data]
-
-        # seed step 1: Ogden from the fast ramp as if elastic
-        ogden = elastic_fit(elastic, geom, seed=seed)
+        ogden = elastic_fit(elastic, geom, seed=seed)  # seed step 1: Ogden from the fast ramp as if elastic
         stage("elastic (seed step 1, closed form)")
-        # seed step 2: Prony by eq. (40) on the ramp-hold test, Ogden fixed
-        rh = thin(relaxation)
-
-        def resid_prony(w: np.ndarray) -> np.ndarray:
-            p = from_z(np.concatenate([to_z({**ogden, "prony.c1": 0.3, "prony.c2": 0.3, "prony.nu1": 1.0,
-                                             "prony.nu2": 0.1})[:4], w]))
-            try:
-                return (sim.force(rh, p) - rh.F) / np.ptp(rh.F)
-            except FMUError:
-                return np.full(rh.t.size, 1e3)
-
-        w0 = to_z({**ogden, "prony.c1": 0.4, "prony.c2": 0.3, "prony.nu1": 1.0, "prony.nu2": 0.05})[4:]
-        # finite-difference steps well above the solver's noise (CVODE at 1e-9)
-        r2 = least_squares(resid_prony, w0, bounds=(Z_BOUNDS[0][4:], Z_BOUNDS[1][4:]), x_scale="jac", max_nfev=60,
-                           diff_step=1e-4)
-        two_step = from_z(np.concatenate([to_z({**ogden, "prony.c1": 0.3, "prony.c2": 0.3, "prony.nu1": 1.0,
-                                                "prony.nu2": 0.1})[:4], r2.x]))
+        two_step = _seed_prony_step(sim, ogden, thin(relaxation))
         stage("relaxation (seed step 2, eq. 40)")
 
         # joint refinement of all eight through the FMU, on all the fit data, from
-        # several starts (the seed's result and perturbations of it), two at a
-        # time on the machine's cores
+        # several starts (the seed's result and perturbations of it)
         rng = np.random.default_rng(seed)
         with_current = any(m.i is not None for m in fit_data)
         lo, hi = Z_BOUNDS
@@ -351,49 +386,21 @@ def fit_film(elastic: Measurement, relaxation: Measurement, validate: Sequence[M
         z_starts = [z_two] + [np.clip(z_two + rng.normal(0, 0.25, z_two.size), lo + 1e-9, hi - 1e-9)
                               for _ in range(starts - 1)]
         job = RefineJob(fixed, str(fmu) if fmu is not None else None, tuple(thin_data), (lo, hi))
-        import multiprocessing as mp
-
-        workers = max(1, min(len(z_starts), mp.cpu_count() or 1))
-        if workers > 1:
-            with mp.get_context(start_method).Pool(workers) as pool:
-                results = pool.map(job, z_starts)
-        else:
-            results = [job(z) for z in z_starts]
+        results, workers = _refine_from_starts(job, z_starts, start_method)
         stage(f"joint refinement, {len(z_starts)} starts on {workers} processes")
         tried = [{"start": j, "cost": r[1], "nfev": r[2]} for j, r in enumerate(results)]
-        runs_elsewhere = sum(r[3] for r in results)
         j_best = int(np.argmin([r[1] for r in results]))
         best = _polish(sim, thin_data, results[j_best][0], (lo, hi))
         stage("polish of the best start")
         values = params_of(best.x)
         keys = FILM_KEYS + (ELEC_KEYS if with_current else ())
-
-        # standard errors: s^2 (J^T J)^-1 in z, mapped to the constants (delta method)
-        J = best.jac
-        n_res, n_par = J.shape
-        s2 = 2 * best.cost / max(n_res - n_par, 1)
-        try:
-            cov_z = s2 * np.linalg.inv(J.T @ J)
-        except np.linalg.LinAlgError:
-            cov_z = np.full((n_par, n_par), np.nan)
-        D = np.empty((n_par, n_par))
-        base = np.array([values[k] for k in keys])
-        for a in range(n_par):
-            dz = np.zeros(n_par)
-            dz[a] = 1e-6
-            D[:, a] = (np.array([params_of(best.x + dz)[k] for k in keys]) - base) / 1e-6
-        cov = D @ cov_z @ D.T
-        # scale back: residuals were divided by range*sqrt(n); the fit's s2 carries that scale
-        se = np.sqrt(np.maximum(np.diag(cov), 0))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            corr = cov / np.outer(se, se)
-        rms = {}
-        for label, film in (("two_step", two_step), ("refined", values)):
-            rms[label] = rms_report(sim, film, list(fit_data) + list(validate))
+        se, corr = _standard_errors(best, keys)
+        rms = {label: rms_report(sim, film, list(fit_data) + list(validate))
+               for label, film in (("two_step", two_step), ("refined", values))}
         stage("standard errors and RMS on every file")
         return FitResult(values, two_step, dict(zip(keys, map(float, se))),
                          [[float(v) for v in row] for row in corr], rms, time.perf_counter() - t_start,
-                         sim.runs + runs_elsewhere, tried, stages)
+                         sim.runs + sum(r[3] for r in results), tried, stages)
     finally:
         sim.close()
 

@@ -213,13 +213,7 @@ def film_force_along_cycle(act: Actuator, voltage: float, v_max: float) -> tuple
     return res, t_open
 
 
-def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: tuple[float, float] = (19 * MM, 33 * MM),
-                 v_max: float = 0.8 * MM, state: str = "on", target: float | None = None, max_link: float = 0.060,
-                 stroke: tuple[float, float] = (14 * MM, 36 * MM), seed: int = 1, maxiter: int = 60,
-                 fmu: str | Path | None = None, E: float = 206e9, nu: float = 0.3, allowable: float = 1000e6,
-                 n_points: int = 240, min_thrust: float | None = None) -> Design:
-    """Finds r_c, r_r, r_s0, K1, K2, K3 for the flattest F_a over x_range in the
-    chosen state ("on": the opening under voltage, "off": the closing at 0 V)."""
+def _check_request(state: str, x_range: tuple[float, float], stroke: tuple[float, float], max_link: float) -> None:
     if state not in ("on", "off"):
         raise ValueError(f"state = {state!r}: allowed values are 'on' and 'off'")
     if not (0 < x_range[0] < x_range[1]):
@@ -228,8 +222,13 @@ def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: t
         raise ValueError(f"range {x_range} m must lie within the work cycle's stroke {stroke} m")
     if not max_link > 0:
         raise ValueError(f"max link = {max_link} m is out of range: allowed range is (0, inf)")
-    t_start = time.perf_counter()
-    film_params = load_parameters(params)
+
+
+def _film_samples(film_params: dict[str, Any], fmu: str | Path | None, voltage: float, v_max: float, state: str,
+                  x_range: tuple[float, float], n_points: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """The positions over x_range where the frame is fitted, the force it
+    must balance there (the film's, with the moving mass's inertia and
+    weight) and the film's mean force over the range."""
     with Actuator(fmu, params=film_params) as act:
         res, t_open = film_force_along_cycle(act, voltage, v_max)
         m_s = float(act.parameter_value("frame.m_s")) + float(act.parameter_value("film.m_eq"))
@@ -239,52 +238,82 @@ def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: t
     inr = (x_all >= x_range[0]) & (x_all <= x_range[1])
     idx = np.flatnonzero(inr)
     idx = idx[np.unique(np.round(np.linspace(0, idx.size - 1, min(n_points, idx.size))).astype(int))]
-    xs, f_film = x_all[idx], f_all[idx] + m_s * (a_all[idx] + g)
-    f_ref = float(np.mean(f_all[inr]))  # the film's mean force over the range: what the frame balances
-    evals = 0
+    return x_all[idx], f_all[idx] + m_s * (a_all[idx] + g), float(np.mean(f_all[inr]))
 
-    def geometry(z: np.ndarray) -> tuple[float, float, float] | None:
+
+@dataclass
+class _LinkageSearch:
+    """The linkage (r_c, r_r and r_s0 as a fraction s of the reach) that
+    the search varies, with the flattest thrust's stiffnesses at each."""
+
+    xs: np.ndarray
+    f_film: np.ndarray
+    stroke: tuple[float, float]
+    max_link: float
+    target: float | None
+    min_thrust: float | None
+    evals: int = 0
+
+    def geometry(self, z: np.ndarray) -> tuple[float, float, float] | None:
         r_c, r_r, s = z
-        if not (0 < r_c <= max_link and 0 < r_r <= max_link and 0.01 <= s <= 0.99):
+        if not (0 < r_c <= self.max_link and 0 < r_r <= self.max_link and 0.01 <= s <= 0.99):
             return None
-        if not reaches(r_c, r_r, stroke[0], stroke[1]):
+        if not reaches(r_c, r_r, self.stroke[0], self.stroke[1]):
             return None
         lo, hi = reach(r_c, r_r)
         return r_c, r_r, lo + s * (hi - lo)
 
-    def objective(z: np.ndarray) -> float:
-        nonlocal evals
-        evals += 1
-        geo = geometry(z)
+    def objective(self, z: np.ndarray) -> float:
+        self.evals += 1
+        geo = self.geometry(z)
         if geo is None:  # out of bounds or of reach: a penalty that grows with the violation
             r_c, r_r, s = z
             lo, hi = reach(abs(r_c), abs(r_r))
-            viol = (max(0.0, lo + REACH_MARGIN - stroke[0]) + max(0.0, stroke[1] - (hi - REACH_MARGIN))
-                    + max(0.0, r_c - max_link) + max(0.0, r_r - max_link) + max(0.0, -r_c) + max(0.0, -r_r)
-                    + max(0.0, 0.01 - s) + max(0.0, s - 0.99))
+            viol = (max(0.0, lo + REACH_MARGIN - self.stroke[0]) + max(0.0, self.stroke[1] - (hi - REACH_MARGIN))
+                    + max(0.0, r_c - self.max_link) + max(0.0, r_r - self.max_link) + max(0.0, -r_c)
+                    + max(0.0, -r_r) + max(0.0, 0.01 - s) + max(0.0, s - 0.99))
             return 1e3 + 1e5 * viol
-        basis = stiffness_basis(*geo, xs)
+        basis = stiffness_basis(*geo, self.xs)
         if not np.all(np.isfinite(basis)):
             return 1e3
-        _, obj = best_stiffness(basis, f_film, target, min_thrust)
+        _, obj = best_stiffness(basis, self.f_film, self.target, self.min_thrust)
         return obj
 
+    def stiffnesses(self, geo: tuple[float, float, float]) -> tuple[np.ndarray, float]:
+        """The joints' stiffnesses at the linkage found: none negative, and
+        a negligible one a plain pivot (the others fitted again without it)."""
+        basis = stiffness_basis(*geo, self.xs)
+        K, obj = best_stiffness(basis, self.f_film, self.target, self.min_thrust)
+        K = np.maximum(K, 0.0)
+        pivots = tuple(bool(k <= NEGLIGIBLE_STIFFNESS * float(np.max(K))) for k in K)
+        if any(pivots) and not all(pivots):
+            K, obj = best_stiffness(basis, self.f_film, self.target, self.min_thrust, pivots)  # type: ignore[arg-type]
+            K = np.where(pivots, 0.0, np.maximum(K, 0.0))
+        return K, obj
+
+
+def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: tuple[float, float] = (19 * MM, 33 * MM),
+                 v_max: float = 0.8 * MM, state: str = "on", target: float | None = None, max_link: float = 0.060,
+                 stroke: tuple[float, float] = (14 * MM, 36 * MM), seed: int = 1, maxiter: int = 60,
+                 fmu: str | Path | None = None, E: float = 206e9, nu: float = 0.3, allowable: float = 1000e6,
+                 n_points: int = 240, min_thrust: float | None = None) -> Design:
+    """Finds r_c, r_r, r_s0, K1, K2, K3 for the flattest F_a over x_range in the
+    chosen state ("on": the opening under voltage, "off": the closing at 0 V)."""
+    _check_request(state, x_range, stroke, max_link)
+    t_start = time.perf_counter()
+    film_params = load_parameters(params)
+    xs, f_film, f_ref = _film_samples(film_params, fmu, voltage, v_max, state, x_range, n_points)
+    search = _LinkageSearch(xs, f_film, stroke, max_link, target, min_thrust)
     bounds = [(1e-3, max_link), (1e-3, max_link), (0.02, 0.98)]
-    de = differential_evolution(objective, bounds, seed=seed, maxiter=maxiter, popsize=15, tol=1e-8,
+    de = differential_evolution(search.objective, bounds, seed=seed, maxiter=maxiter, popsize=15, tol=1e-8,
                                 polish=False, init="sobol")
-    pol = minimize(objective, de.x, method="Nelder-Mead", options={"xatol": 1e-7, "fatol": 1e-7, "maxiter": 2000})
-    z = pol.x if pol.fun <= de.fun else de.x
-    geo = geometry(z)
+    pol = minimize(search.objective, de.x, method="Nelder-Mead",
+                   options={"xatol": 1e-7, "fatol": 1e-7, "maxiter": 2000})
+    geo = search.geometry(pol.x if pol.fun <= de.fun else de.x)
     if geo is None:
         raise RuntimeError("the search found no linkage that reaches the whole stroke")
     r_c, r_r, r_s0 = geo
-    basis = stiffness_basis(r_c, r_r, r_s0, xs)
-    K, search_obj = best_stiffness(basis, f_film, target, min_thrust)
-    K = np.maximum(K, 0.0)
-    pivots = tuple(bool(k <= NEGLIGIBLE_STIFFNESS * float(np.max(K))) for k in K)
-    if any(pivots) and not all(pivots):
-        K, search_obj = best_stiffness(basis, f_film, target, min_thrust, pivots)  # type: ignore[arg-type]
-        K = np.where(pivots, 0.0, np.maximum(K, 0.0))
+    K, search_obj = search.stiffnesses(geo)
     values = {"frame.r_c": r_c, "frame.r_r": r_r, "frame.r_s0": r_s0,
               "frame.K1": float(K[0]), "frame.K2": float(K[1]), "frame.K3": float(K[2])}
 
@@ -300,7 +329,7 @@ def design_frame(params: ParamSource = None, voltage: float = 6000.0, x_range: t
                 "F_ref_N": f_ref, "plain_pivots": [j + 1 for j, k in enumerate(K) if k == 0.0]}
     values = {k: float(v) for k, v in values.items()}
     return Design(values, hi_f - lo_f, mean, lo_f, hi_f, search_obj, hinges,
-                  time.perf_counter() - t_start, evals, settings, verification)
+                  time.perf_counter() - t_start, search.evals, settings, verification)
 
 
 def simulate_with_frame(film_params: dict[str, Any], frame_values: dict[str, float], voltage: float, v_max: float,
