@@ -86,106 +86,137 @@ static void track_peaks(double *peak, const double *out, size_t n)
     }
 }
 
+/* One run's settings and what it gathers. */
+typedef struct {
+    int any;              /* drive no input: the FMU at its defaults */
+    double tol, h;
+    long n;               /* steps of h */
+    fmi2ValueReference out_vr[NOUT];
+    size_t nout;
+    double out[NOUT], peak[NOUT]; /* the last outputs, the largest |output| over the run */
+    int stats[4];
+    uint64_t digest;
+} Run;
+
+static const fmi2ValueReference IN_VR[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
+static const fmi2ValueReference STAT_VR[4] = {131, 132, 133, 134};
+
+static void after_step(Run *r)
+{
+    r->digest = fnv(r->digest, r->out, r->nout);
+    track_peaks(r->peak, r->out, r->nout);
+}
+
+static int run_fmi2(Library lib, const char *token, Run *r)
+{
+    NEED(lib, fmi2InstantiateTYPE, fmi2Instantiate)
+    NEED(lib, fmi2SetupExperimentTYPE, fmi2SetupExperiment)
+    NEED(lib, fmi2EnterInitializationModeTYPE, fmi2EnterInitializationMode)
+    NEED(lib, fmi2ExitInitializationModeTYPE, fmi2ExitInitializationMode)
+    NEED(lib, fmi2SetRealTYPE, fmi2SetReal)
+    NEED(lib, fmi2GetRealTYPE, fmi2GetReal)
+    NEED(lib, fmi2GetIntegerTYPE, fmi2GetInteger)
+    NEED(lib, fmi2DoStepTYPE, fmi2DoStep)
+    NEED(lib, fmi2FreeInstanceTYPE, fmi2FreeInstance)
+    fmi2CallbackFunctions cb = {log2_quiet, calloc, free, NULL, NULL};
+    fmi2Component c = fmi2Instantiate("run", fmi2CoSimulation, token, "", &cb, fmi2False, fmi2False);
+    if (!c) return fprintf(stderr, "fmi2Instantiate failed\n"), 1;
+    double u[4];
+    fmi2SetupExperiment(c, fmi2True, r->tol, 0.0, fmi2False, 0.0);
+    fmi2EnterInitializationMode(c);
+    cycle_state(0.0, u);
+    if (!r->any) fmi2SetReal(c, IN_VR, 4, u);
+    if (fmi2ExitInitializationMode(c) > fmi2Warning) return fprintf(stderr, "initialisation failed\n"), 1;
+    for (long i = 0; i < r->n; ++i) {
+        const double t = (double)i * r->h;
+        cycle_state(t, u);
+        if (!r->any) fmi2SetReal(c, IN_VR, 4, u);
+        if (fmi2DoStep(c, t, r->h, fmi2True) > fmi2Warning) return fprintf(stderr, "step failed at %g\n", t), 1;
+        fmi2GetReal(c, r->out_vr, r->nout, r->out);
+        after_step(r);
+    }
+    fmi2GetInteger(c, STAT_VR, 4, r->stats);
+    fmi2FreeInstance(c);
+    return 0;
+}
+
+static int run_fmi3(Library lib, const char *token, Run *r)
+{
+    NEED(lib, fmi3InstantiateCoSimulationTYPE, fmi3InstantiateCoSimulation)
+    NEED(lib, fmi3EnterInitializationModeTYPE, fmi3EnterInitializationMode)
+    NEED(lib, fmi3ExitInitializationModeTYPE, fmi3ExitInitializationMode)
+    NEED(lib, fmi3SetFloat64TYPE, fmi3SetFloat64)
+    NEED(lib, fmi3GetFloat64TYPE, fmi3GetFloat64)
+    NEED(lib, fmi3GetInt32TYPE, fmi3GetInt32)
+    NEED(lib, fmi3DoStepTYPE, fmi3DoStep)
+    NEED(lib, fmi3FreeInstanceTYPE, fmi3FreeInstance)
+    fmi3Instance c = fmi3InstantiateCoSimulation("run", token, "", fmi3False, fmi3False, fmi3False, fmi3False, NULL, 0,
+                                                 NULL, log3_quiet, NULL);
+    if (!c) return fprintf(stderr, "fmi3InstantiateCoSimulation failed\n"), 1;
+    double u[4];
+    fmi3EnterInitializationMode(c, fmi3True, r->tol, 0.0, fmi3False, 0.0);
+    cycle_state(0.0, u);
+    if (!r->any) fmi3SetFloat64(c, IN_VR, 4, u, 4);
+    if (fmi3ExitInitializationMode(c) > fmi3Warning) return fprintf(stderr, "initialisation failed\n"), 1;
+    fmi3Boolean ev, term, early;
+    fmi3Float64 last;
+    for (long i = 0; i < r->n; ++i) {
+        const double t = (double)i * r->h;
+        cycle_state(t, u);
+        if (!r->any) fmi3SetFloat64(c, IN_VR, 4, u, 4);
+        if (fmi3DoStep(c, t, r->h, fmi3True, &ev, &term, &early, &last) > fmi3Warning)
+            return fprintf(stderr, "step failed at %g\n", t), 1;
+        fmi3GetFloat64(c, r->out_vr, r->nout, r->out, r->nout);
+        after_step(r);
+    }
+    fmi3GetInt32(c, STAT_VR, 4, r->stats, 4);
+    fmi3FreeInstance(c);
+    return 0;
+}
+
+static void report(const Run *r)
+{
+    const double *out = r->out, *peak = r->peak;
+    const int *st = r->stats;
+    printf("digest %016llx over %ld steps of 1 ms\n", (unsigned long long)r->digest, r->n);
+    if (r->any) {
+        for (size_t i = 0; i < r->nout; ++i) printf("%sy%u %.17g", i ? " " : "", (unsigned)r->out_vr[i], out[i]);
+        printf("\npeak");
+        for (size_t i = 0; i < r->nout; ++i) printf(" y%u %.17g", (unsigned)r->out_vr[i], peak[i]);
+        printf("\nsolver steps %d rhs %d jac %d restarts %d\n", st[0], st[1], st[2], st[3]);
+        return;
+    }
+    printf("F_a %a F_f %a q %a i_B %a E_B %a\n", out[0], out[1], out[5], out[7], out[15]);
+    printf("F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", out[0], out[1], out[5], out[7], out[15]);
+    printf("peak F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", peak[0], peak[1], peak[5], peak[7], peak[15]);
+    printf("solver steps %d rhs %d jac %d restarts %d\n", st[0], st[1], st[2], st[3]);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 4) {
         fprintf(stderr, "usage: %s 2|3 BINARY TOKEN [tolerance]\n", argv[0]);
         return 2;
     }
-    const int v3 = strcmp(argv[1], "3") == 0;
+    Run r = {.digest = 1469598103934665603ull, .h = 1e-3};
     /* "any": no inputs of the work cycle, the outputs named on the command line */
-    const int any = argc > 4 && strcmp(argv[4], "any") == 0;
-    const double tol = argc > 4 && !any ? atof(argv[4]) : 1e-6;
+    r.any = argc > 4 && strcmp(argv[4], "any") == 0;
+    r.tol = argc > 4 && !r.any ? atof(argv[4]) : 1e-6;
     Library lib = open_library(argv[2]);
     if (!lib) {
         fprintf(stderr, "cannot load %s\n", argv[2]);
         return 1;
     }
-    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
-    fmi2ValueReference out_vr[NOUT];
-    size_t nout = NOUT;
-    for (int i = 0; i < NOUT; ++i) out_vr[i] = (fmi2ValueReference)(101 + i);
-    if (any) {
-        nout = 0;
-        for (int i = 6; i < argc && nout < NOUT; ++i) out_vr[nout++] = (fmi2ValueReference)atoi(argv[i]);
+    r.nout = NOUT;
+    for (int i = 0; i < NOUT; ++i) r.out_vr[i] = (fmi2ValueReference)(101 + i);
+    if (r.any) {
+        r.nout = 0;
+        for (int i = 6; i < argc && r.nout < NOUT; ++i) r.out_vr[r.nout++] = (fmi2ValueReference)atoi(argv[i]);
     }
-    const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
-    const double h = 1e-3, t_end = any ? (argc > 5 ? atof(argv[5]) : 1.0) : 56.0;
-    const long n = (long)(t_end / h + 0.5);
-    double out[NOUT], u[4], peak[NOUT] = {0.0}; /* peak: the largest |output| over the run */
-    int stats[4] = {0};
-    uint64_t digest = 1469598103934665603ull;
-    if (!v3) {
-        NEED(lib, fmi2InstantiateTYPE, fmi2Instantiate)
-        NEED(lib, fmi2SetupExperimentTYPE, fmi2SetupExperiment)
-        NEED(lib, fmi2EnterInitializationModeTYPE, fmi2EnterInitializationMode)
-        NEED(lib, fmi2ExitInitializationModeTYPE, fmi2ExitInitializationMode)
-        NEED(lib, fmi2SetRealTYPE, fmi2SetReal)
-        NEED(lib, fmi2GetRealTYPE, fmi2GetReal)
-        NEED(lib, fmi2GetIntegerTYPE, fmi2GetInteger)
-        NEED(lib, fmi2DoStepTYPE, fmi2DoStep)
-        NEED(lib, fmi2FreeInstanceTYPE, fmi2FreeInstance)
-        fmi2CallbackFunctions cb = {log2_quiet, calloc, free, NULL, NULL};
-        fmi2Component c = fmi2Instantiate("run", fmi2CoSimulation, argv[3], "", &cb, fmi2False, fmi2False);
-        if (!c) return fprintf(stderr, "fmi2Instantiate failed\n"), 1;
-        fmi2SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
-        fmi2EnterInitializationMode(c);
-        cycle_state(0.0, u);
-        if (!any) fmi2SetReal(c, in_vr, 4, u);
-        if (fmi2ExitInitializationMode(c) > fmi2Warning) return fprintf(stderr, "initialisation failed\n"), 1;
-        for (long i = 0; i < n; ++i) {
-            const double t = (double)i * h;
-            cycle_state(t, u);
-            if (!any) fmi2SetReal(c, in_vr, 4, u);
-            if (fmi2DoStep(c, t, h, fmi2True) > fmi2Warning) return fprintf(stderr, "step failed at %g\n", t), 1;
-            fmi2GetReal(c, out_vr, nout, out);
-            digest = fnv(digest, out, nout);
-            track_peaks(peak, out, nout);
-        }
-        fmi2GetInteger(c, stat_vr, 4, stats);
-        fmi2FreeInstance(c);
-    } else {
-        NEED(lib, fmi3InstantiateCoSimulationTYPE, fmi3InstantiateCoSimulation)
-        NEED(lib, fmi3EnterInitializationModeTYPE, fmi3EnterInitializationMode)
-        NEED(lib, fmi3ExitInitializationModeTYPE, fmi3ExitInitializationMode)
-        NEED(lib, fmi3SetFloat64TYPE, fmi3SetFloat64)
-        NEED(lib, fmi3GetFloat64TYPE, fmi3GetFloat64)
-        NEED(lib, fmi3GetInt32TYPE, fmi3GetInt32)
-        NEED(lib, fmi3DoStepTYPE, fmi3DoStep)
-        NEED(lib, fmi3FreeInstanceTYPE, fmi3FreeInstance)
-        fmi3Instance c = fmi3InstantiateCoSimulation("run", argv[3], "", fmi3False, fmi3False, fmi3False, fmi3False,
-                                                     NULL, 0, NULL, log3_quiet, NULL);
-        if (!c) return fprintf(stderr, "fmi3InstantiateCoSimulation failed\n"), 1;
-        fmi3EnterInitializationMode(c, fmi3True, tol, 0.0, fmi3False, 0.0);
-        cycle_state(0.0, u);
-        if (!any) fmi3SetFloat64(c, in_vr, 4, u, 4);
-        if (fmi3ExitInitializationMode(c) > fmi3Warning) return fprintf(stderr, "initialisation failed\n"), 1;
-        fmi3Boolean ev, term, early;
-        fmi3Float64 last;
-        for (long i = 0; i < n; ++i) {
-            const double t = (double)i * h;
-            cycle_state(t, u);
-            if (!any) fmi3SetFloat64(c, in_vr, 4, u, 4);
-            if (fmi3DoStep(c, t, h, fmi3True, &ev, &term, &early, &last) > fmi3Warning)
-                return fprintf(stderr, "step failed at %g\n", t), 1;
-            fmi3GetFloat64(c, out_vr, nout, out, nout);
-            digest = fnv(digest, out, nout);
-            track_peaks(peak, out, nout);
-        }
-        fmi3GetInt32(c, stat_vr, 4, stats, 4);
-        fmi3FreeInstance(c);
-    }
-    printf("digest %016llx over %ld steps of 1 ms\n", (unsigned long long)digest, n);
-    if (any) {
-        for (size_t i = 0; i < nout; ++i) printf("%sy%u %.17g", i ? " " : "", (unsigned)out_vr[i], out[i]);
-        printf("\npeak");
-        for (size_t i = 0; i < nout; ++i) printf(" y%u %.17g", (unsigned)out_vr[i], peak[i]);
-        printf("\nsolver steps %d rhs %d jac %d restarts %d\n", stats[0], stats[1], stats[2], stats[3]);
-        return 0;
-    }
-    printf("F_a %a F_f %a q %a i_B %a E_B %a\n", out[0], out[1], out[5], out[7], out[15]);
-    printf("F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", out[0], out[1], out[5], out[7], out[15]);
-    printf("peak F_a %.17g F_f %.17g q %.17g i_B %.17g E_B %.17g\n", peak[0], peak[1], peak[5], peak[7], peak[15]);
-    printf("solver steps %d rhs %d jac %d restarts %d\n", stats[0], stats[1], stats[2], stats[3]);
+    const double t_end = r.any ? (argc > 5 ? atof(argv[5]) : 1.0) : 56.0;
+    r.n = (long)(t_end / r.h + 0.5);
+    const int failed = strcmp(argv[1], "3") == 0 ? run_fmi3(lib, argv[3], &r) : run_fmi2(lib, argv[3], &r);
+    if (failed) return failed;
+    report(&r);
     return 0;
 }
