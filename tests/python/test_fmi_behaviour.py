@@ -480,132 +480,137 @@ PARAMS = st.sampled_from([("elec.R_E", 2e5), ("elec.R_E", -1.0), ("prony.c1", 0.
 TOLERANCES = st.sampled_from([1e-8, 1e-6, 2.0, -1.0])  # the last two out of [1e-14, 0.1]
 
 
+class Calls(RuleBasedStateMachine):
+    """Any call in any order on `fmu`, with any values (tolerances, parameters
+    and inputs outside their ranges, not finite; in Co-Simulation steps of
+    any size from any time); `twin` receives only what `fmu` accepted.  A
+    refused call changes nothing and says why, so both agree bit for bit
+    after every call; nothing crashes and no output is NaN behind OK.
+    (Which call is allowed in which state is test_call_table.py's, from
+    the standards' tables, exhaustively.)"""
+
+    interface = "fmi2-cs"  # each interface's machine sets its own (machine_for)
+
+    @initialize()
+    def start(self) -> None:
+        self.fmu = Driver(FMU, self.interface, name="fmu")
+        self.twin = Driver(FMU, self.interface, name="twin")
+        self.mode = "instantiated"
+        self.saved: list = []
+
+    def both(self, fn: Callable[[Driver], int]) -> int:
+        n = len(self.fmu.log)
+        s = fn(self.fmu)
+        if s == ERROR:
+            assert len(self.fmu.log) > n, "an error without a message"
+        else:
+            assert fn(self.twin) == s
+        return s
+
+    def teardown(self) -> None:
+        for a, b, *_ in self.saved:
+            self.fmu.free_state(a)
+            self.twin.free_state(b)
+        self.fmu.free()
+        self.twin.free()
+
+    @rule(tol=TOLERANCES)
+    def enter_init(self, tol) -> None:
+        def setup_and_enter(d: Driver) -> int:
+            s = d.setup(tol)  # FMI 3 only keeps it for fmi3EnterInitializationMode
+            return s if s != OK else d.enter_init()
+
+        s = self.both(setup_and_enter)
+        if self.mode != "instantiated" or not 1e-14 <= tol <= 0.1:
+            assert s == ERROR
+        elif s == OK:
+            self.mode = "init"
+
+    @rule()
+    def exit_init(self) -> None:
+        s = self.both(lambda d: d.exit_init())
+        if self.mode != "init":
+            assert s == ERROR
+        elif s in (OK, WARNING):
+            self.mode = "running"
+
+    @rule(p=PARAMS)
+    def set_param(self, p) -> None:
+        s = self.both(lambda d: d.set_real({p[0]: p[1]}))
+        if self.mode == "running":
+            assert s == ERROR
+
+    @rule(x=INPUT_X, V=VOLTS, v=st.floats(-0.01, 0.01), a=st.floats(-0.1, 0.1))
+    def set_inputs(self, x, V, v, a) -> None:
+        self.both(lambda d: d.set_real({"x": x, "V_B": V, "v": v, "a": a}))
+
+    @precondition(lambda self: self.mode == "running")
+    @rule(h=st.sampled_from([0.01, 0.05, 0.2]))
+    def step(self, h) -> None:
+        t = self.fmu.time if self.fmu.me else self.fmu.real_status()[1]
+        s = self.both(lambda d: d.step(t, h))
+        if s in (OK, WARNING) and not self.fmu.me:
+            self.fmu.time = self.twin.time = t + h
+
+    @precondition(lambda self: self.interface.endswith("cs"))
+    @rule(h=st.one_of(st.floats(1e-4, 0.5), st.sampled_from([0.0, -0.1, math.nan])),
+          skew=st.sampled_from([0.0, 0.0, 0.3]))
+    def step_with_any_arguments(self, h, skew) -> None:
+        """Co-Simulation: a step of any size, from the FMU's time or not, in
+        any mode; refused unless running, h > 0 and from its time."""
+        t = self.fmu.real_status()[1] if self.mode == "running" else 0.0
+        s = self.both(lambda d: d.step(t + skew, h))
+        if self.mode != "running" or not h > 0 or skew != 0.0:
+            assert s == ERROR
+        elif s in (OK, WARNING):
+            self.fmu.time = self.twin.time = t + h
+
+    @precondition(lambda self: len(self.saved) < 3)
+    @rule()
+    def get_state(self) -> None:
+        self.saved.append((self.fmu.get_state(), self.twin.get_state(), self.mode, self.fmu.time,
+                           self.fmu.last_successful))
+
+    @precondition(lambda self: self.saved)
+    @rule(data=st.data())
+    def set_state(self, data) -> None:
+        a, b, mode, t, last = data.draw(st.sampled_from(self.saved))
+        blob = self.fmu.serialize(a)
+        s, c = self.fmu.deserialize(blob)
+        assert s == OK and self.fmu.set_state(c) == OK and self.twin.set_state(b) == OK
+        self.fmu.free_state(c)
+        self.mode = mode
+        for d in (self.fmu, self.twin):
+            d.time, d.last_successful = t, last
+            if d.v3 and not d.me:
+                d.last_successful = last
+
+    @rule()
+    def reset(self) -> None:
+        assert self.both(lambda d: d.reset()) == OK
+        self.mode = "instantiated"
+
+    @rule()
+    def terminate(self) -> None:
+        s = self.both(lambda d: d.terminate())
+        if s == OK:
+            self.mode = "terminated"
+
+    @invariant()
+    def same_and_finite(self) -> None:
+        if not hasattr(self, "fmu") or self.mode == "instantiated":
+            return
+        sa, a = self.fmu.get_reals(OUTPUTS)
+        sb, b = self.twin.get_reals(OUTPUTS)
+        assert sa == sb and a == b
+        if sa == OK:
+            assert all(math.isfinite(v) for v in a)
+
+
+
 def machine_for(interface: str) -> type:
-    class Calls(RuleBasedStateMachine):
-        """Any call in any order on `fmu`, with any values (tolerances, parameters
-        and inputs outside their ranges, not finite; in Co-Simulation steps of
-        any size from any time); `twin` receives only what `fmu` accepted.  A
-        refused call changes nothing and says why, so both agree bit for bit
-        after every call; nothing crashes and no output is NaN behind OK.
-        (Which call is allowed in which state is test_call_table.py's, from
-        the standards' tables, exhaustively.)"""
-
-        @initialize()
-        def start(self) -> None:
-            self.fmu = Driver(FMU, interface, name="fmu")
-            self.twin = Driver(FMU, interface, name="twin")
-            self.mode = "instantiated"
-            self.saved: list = []
-
-        def both(self, fn: Callable[[Driver], int]) -> int:
-            n = len(self.fmu.log)
-            s = fn(self.fmu)
-            if s == ERROR:
-                assert len(self.fmu.log) > n, "an error without a message"
-            else:
-                assert fn(self.twin) == s
-            return s
-
-        def teardown(self) -> None:
-            for a, b, *_ in self.saved:
-                self.fmu.free_state(a)
-                self.twin.free_state(b)
-            self.fmu.free()
-            self.twin.free()
-
-        @rule(tol=TOLERANCES)
-        def enter_init(self, tol) -> None:
-            def setup_and_enter(d: Driver) -> int:
-                s = d.setup(tol)  # FMI 3 only keeps it for fmi3EnterInitializationMode
-                return s if s != OK else d.enter_init()
-
-            s = self.both(setup_and_enter)
-            if self.mode != "instantiated" or not 1e-14 <= tol <= 0.1:
-                assert s == ERROR
-            elif s == OK:
-                self.mode = "init"
-
-        @rule()
-        def exit_init(self) -> None:
-            s = self.both(lambda d: d.exit_init())
-            if self.mode != "init":
-                assert s == ERROR
-            elif s in (OK, WARNING):
-                self.mode = "running"
-
-        @rule(p=PARAMS)
-        def set_param(self, p) -> None:
-            s = self.both(lambda d: d.set_real({p[0]: p[1]}))
-            if self.mode == "running":
-                assert s == ERROR
-
-        @rule(x=INPUT_X, V=VOLTS, v=st.floats(-0.01, 0.01), a=st.floats(-0.1, 0.1))
-        def set_inputs(self, x, V, v, a) -> None:
-            self.both(lambda d: d.set_real({"x": x, "V_B": V, "v": v, "a": a}))
-
-        @precondition(lambda self: self.mode == "running")
-        @rule(h=st.sampled_from([0.01, 0.05, 0.2]))
-        def step(self, h) -> None:
-            t = self.fmu.time if self.fmu.me else self.fmu.real_status()[1]
-            s = self.both(lambda d: d.step(t, h))
-            if s in (OK, WARNING) and not self.fmu.me:
-                self.fmu.time = self.twin.time = t + h
-
-        @precondition(lambda self: interface.endswith("cs"))
-        @rule(h=st.one_of(st.floats(1e-4, 0.5), st.sampled_from([0.0, -0.1, math.nan])),
-              skew=st.sampled_from([0.0, 0.0, 0.3]))
-        def step_with_any_arguments(self, h, skew) -> None:
-            """Co-Simulation: a step of any size, from the FMU's time or not, in
-            any mode; refused unless running, h > 0 and from its time."""
-            t = self.fmu.real_status()[1] if self.mode == "running" else 0.0
-            s = self.both(lambda d: d.step(t + skew, h))
-            if self.mode != "running" or not h > 0 or skew != 0.0:
-                assert s == ERROR
-            elif s in (OK, WARNING):
-                self.fmu.time = self.twin.time = t + h
-
-        @precondition(lambda self: len(self.saved) < 3)
-        @rule()
-        def get_state(self) -> None:
-            self.saved.append((self.fmu.get_state(), self.twin.get_state(), self.mode, self.fmu.time,
-                               self.fmu.last_successful))
-
-        @precondition(lambda self: self.saved)
-        @rule(data=st.data())
-        def set_state(self, data) -> None:
-            a, b, mode, t, last = data.draw(st.sampled_from(self.saved))
-            blob = self.fmu.serialize(a)
-            s, c = self.fmu.deserialize(blob)
-            assert s == OK and self.fmu.set_state(c) == OK and self.twin.set_state(b) == OK
-            self.fmu.free_state(c)
-            self.mode = mode
-            for d in (self.fmu, self.twin):
-                d.time, d.last_successful = t, last
-                if d.v3 and not d.me:
-                    d.last_successful = last
-
-        @rule()
-        def reset(self) -> None:
-            assert self.both(lambda d: d.reset()) == OK
-            self.mode = "instantiated"
-
-        @rule()
-        def terminate(self) -> None:
-            s = self.both(lambda d: d.terminate())
-            if s == OK:
-                self.mode = "terminated"
-
-        @invariant()
-        def same_and_finite(self) -> None:
-            if not hasattr(self, "fmu") or self.mode == "instantiated":
-                return
-            sa, a = self.fmu.get_reals(OUTPUTS)
-            sb, b = self.twin.get_reals(OUTPUTS)
-            assert sa == sb and a == b
-            if sa == OK:
-                assert all(math.isfinite(v) for v in a)
-
-    return Calls
+    """The state machine of one interface."""
+    return type(f"Calls_{interface.replace('-', '_')}", (Calls,), {"interface": interface})
 
 
 @pytest.mark.parametrize("iface", INTERFACES)
