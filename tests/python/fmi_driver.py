@@ -16,9 +16,10 @@ import shutil
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
+import pytest
 from fmpy import extract, read_model_description
 
 from deasim.runtime.fmu import start_up
@@ -585,6 +586,35 @@ def central_difference(drv: Driver, unknown: str, known: str, input_step: float 
         vals.append(value_of(drv, unknown))
     drv.set_states(x)
     return (vals[0] - vals[1]) / (2 * h)
+
+
+def check_directional_derivatives(drv: Driver, input_step: Callable[[str], float], every_declared_live: bool) -> int:
+    """Every declared pair (unknown, known) of ModelStructure against a
+    central difference (to 1e-6), and every undeclared one zero both ways:
+    the inputs, and in Model Exchange the continuous states, as knowns; the
+    real outputs and (ME) the derivatives as unknowns.  every_declared_live:
+    a declared dependency must not vanish at the point.  The pairs checked."""
+    deps = declared_dependencies(drv)
+    inputs = [v.name for v in drv.md.modelVariables if v.causality == "input"]
+    states = [d.derivative.name for d in drv.derivatives]
+    knowns = inputs + (states if drv.me else [])
+    real = {v.name for v in drv.md.modelVariables if v.type in ("Real", "Float64")}
+    unknowns = [u for u in deps if u in real and (drv.me or not u.startswith("der("))]
+    checked = 0
+    for u in unknowns:
+        for k in knowns:
+            analytic = float(drv.dd([u], [k], [1.0])[0])
+            fd = central_difference(drv, u, k, None if k in states else input_step(k))
+            scale = max(abs(fd), abs(analytic))
+            if k not in deps[u]:
+                size = abs(value_of(drv, u)) if not u.startswith("der(") else 1.0
+                assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, size), \
+                    f"{u} depends on {k} ({fd:.3g}) but ModelStructure does not say so"
+                continue
+            assert scale > 0.0 or not every_declared_live, f"{u} is declared to depend on {k}, but does not"
+            assert analytic == pytest.approx(fd, rel=1e-6, abs=1e-9 * scale), f"d {u} / d {k}: {analytic} vs {fd}"
+            checked += 1
+    return checked
 
 
 # FMI 2.0 Co-Simulation, the interface most FMI tests use, with its historical

@@ -7,7 +7,6 @@ FMU-generated data with noise."""
 from __future__ import annotations
 
 import json
-import math
 import re
 import subprocess
 import sys
@@ -18,7 +17,7 @@ import pytest
 
 from deasim import Actuator
 from deasim.experiments.scenarios import MM, ramp_hold_motion
-from deasim.film.identify import SpecimenTest, identify, metrics, stable_range
+from deasim.film.identify import SpecimenTest, identify, metrics
 from deasim.film.labdata import LabTest, read_test
 from deasim.film.library import FilmLaw, FilmLibraryError, Geometry, elastic, run_specimen
 from deasim.runtime.parameters import load_parameters

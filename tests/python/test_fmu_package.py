@@ -12,7 +12,6 @@ from pathlib import Path
 
 import pytest
 from fmpy import read_model_description
-from fmpy.validation import validate_fmu
 
 from deasim.runtime.resources import default_parameters, shipped_models
 
@@ -40,21 +39,9 @@ fmi2GetStringStatus""".split()
 
 
 @pytest.fixture(scope="module")
-def binary(fmu_path, tmp_path_factory) -> Path:
-    d = tmp_path_factory.mktemp("fmu")
-    with zipfile.ZipFile(fmu_path) as z:
-        z.extractall(d)
-    return d / "binaries" / "linux64" / "ConstantForceDEA.so"
-
-
-@pytest.fixture(scope="module")
 def xml_root(fmu_path) -> ET.Element:
     with zipfile.ZipFile(fmu_path) as z:
         return ET.fromstring(z.read("modelDescription.xml"))
-
-
-def test_fmpy_validator_reports_no_problem(fmu_path):
-    assert validate_fmu(str(fmu_path)) == []
 
 
 def test_fmutool_check_is_clean(fmu_path):
@@ -72,24 +59,6 @@ def test_archive_layout(fmu_path):
         names = set(z.namelist())
     assert "modelDescription.xml" in names
     assert "binaries/linux64/ConstantForceDEA.so" in names
-
-
-def test_binary_links_only_libc_libm_and_loader(binary):
-    out = subprocess.run(["ldd", str(binary)], capture_output=True, text=True, check=True).stdout
-    libs = [line.split()[0] for line in out.strip().splitlines()]
-    allowed = ("linux-vdso.so", "libc.so", "libm.so", "/lib64/ld-linux", "ld-linux")
-    extra = [lib for lib in libs if not any(lib.startswith(a) or a in lib for a in allowed)]
-    assert not extra, f"unexpected shared libraries: {extra}\n{out}"
-    assert "sundials" not in out
-
-
-def test_only_fmi2_symbols_are_exported(binary):
-    out = subprocess.run(["nm", "-D", "--defined-only", str(binary)], capture_output=True, text=True, check=True).stdout
-    symbols = {line.split()[-1] for line in out.strip().splitlines()}
-    assert symbols, out
-    assert all(s.startswith("fmi2") for s in symbols), sorted(s for s in symbols if not s.startswith("fmi2"))
-    missing = set(FMI2_FUNCTIONS) - symbols
-    assert not missing, f"fmi2 functions not exported: {sorted(missing)}"
 
 
 def test_variables_units_and_defaults_follow_the_contract(fmu_path):

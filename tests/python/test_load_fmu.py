@@ -8,19 +8,16 @@ Co-Simulation, directional derivatives and state round trips."""
 
 from __future__ import annotations
 
-import subprocess
 
 import numpy as np
 import pytest
 from fmpy import read_model_description
-from fmpy.validation import validate_fmu
 from scipy.optimize import brentq, curve_fit
 
 from deasim.runtime.load import ForceProfile, LoadActuator
 from deasim.runtime.model_exchange import InputPoint, run_model_exchange
 from deasim.runtime.profiles import VoltageProfile
-from fmi_driver import (INTERFACES, OK, WARNING, Driver, binary_of, central_difference, declared_dependencies,
-                        fmu_for, value_of)
+from fmi_driver import INTERFACES, OK, WARNING, Driver, check_directional_derivatives, fmu_for
 
 LOAD_ONLY = ("x_start", "load.m", "load.k", "load.x0", "load.c", "load.F0", "stop.x_min", "stop.x_max", "stop.e")
 FILM_OUTPUTS = ("F_a", "F_f", "F_ve", "F_em", "F_s", "q", "V_DE", "i_B", "C_DE", "lambda", "E_field")
@@ -49,11 +46,10 @@ def unit_of(v) -> str | None:
 
 
 @pytest.mark.parametrize("interface", ["fmi2-cs", "fmi3-cs"])
-def test_the_load_fmu_validates_has_every_interface_and_the_first_fmus_outputs(load_fmu_path, fmu_path, interface,
-                                                                                tmp_path):
-    path = fmu_for(interface, load_fmu_path)
-    assert validate_fmu(str(path)) == []
-    md = read_model_description(str(path))
+def test_the_load_fmu_has_every_interface_and_the_first_fmus_outputs(load_fmu_path, fmu_path, interface):
+    """(fmpy's validation, the exports and the libraries each binary needs:
+    test_platforms.py, for every FMU of the list)"""
+    md = read_model_description(str(fmu_for(interface, load_fmu_path)))
     assert md.coSimulation.modelIdentifier == md.modelExchange.modelIdentifier == "ConstantForceDEA_Load"
     assert md.numberOfEventIndicators == 2
     load = {v.name: v for v in md.modelVariables}
@@ -68,13 +64,6 @@ def test_the_load_fmu_validates_has_every_interface_and_the_first_fmus_outputs(l
             assert load[name].start == v.start, name
     for name in LOAD_ONLY:
         assert load[name].causality == "parameter", name
-    so = binary_of(load_fmu_path, interface, tmp_path)
-    libs = [line.split()[0] for line in subprocess.run(["ldd", str(so)], capture_output=True, text=True,
-                                                       check=True).stdout.strip().splitlines()]
-    assert all(any(a in lib for a in ("linux-vdso.so", "libc.so", "libm.so", "ld-linux")) for lib in libs), libs
-    syms = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout
-    prefix = "fmi2" if interface.startswith("fmi2") else "fmi3"
-    assert all(line.split()[-1].startswith(prefix) for line in syms.strip().splitlines())
 
 
 # -- consistency with the position-driven FMU ----------------------------------------------------
@@ -323,25 +312,7 @@ def test_load_directional_derivatives_are_the_finite_differences_and_agree_with_
             assert drv.step(t, 0.01) in (OK, WARNING)
             t += 0.01
         assert abs(drv.get("v")) > 1e-4 and drv.get("F_stop") == 0.0
-        deps = declared_dependencies(drv)
-        states = [d.derivative.name for d in drv.derivatives]
-        knowns = ["V_B", "F_ext"] + (states if drv.me else [])
-        real = {v.name for v in drv.md.modelVariables if v.type in ("Real", "Float64")}
-        unknowns = [u for u in deps if u in real and (drv.me or not u.startswith("der("))]
-        checked = 0
-        for u in unknowns:
-            for kn in knowns:
-                analytic = float(drv.dd([u], [kn], [1.0])[0])
-                fd = central_difference(drv, u, kn, {"V_B": 1.0, "F_ext": 1e-4}.get(kn))
-                scale = max(abs(fd), abs(analytic))
-                if kn not in deps[u]:
-                    assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(value_of(drv, u))), \
-                        f"{u} depends on {kn} ({fd:.3g}) but ModelStructure does not say so"
-                    continue
-                if scale == 0.0:
-                    continue
-                assert analytic == pytest.approx(fd, rel=1e-6, abs=1e-9 * scale), f"d {u} / d {kn}: {analytic} vs {fd}"
-                checked += 1
+        checked = check_directional_derivatives(drv, {"V_B": 1.0, "F_ext": 1e-4}.__getitem__, every_declared_live=False)
         print(f"{interface}: {checked} declared pairs agree with central differences")
         assert checked >= (90 if drv.me else 5)
     finally:

@@ -16,11 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from fmpy.validation import validate_fmu
 
 from deasim import Actuator, MotionProfile, VoltageProfile
-from fmi_driver import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, central_difference,
-                        declared_dependencies, fmu_for)
+from fmi_driver import (DISCARD, ERROR, INTERFACES, OK, WARNING, Driver, binary_of, check_directional_derivatives,
+                        fmu_for)
 from deasim.runtime.resources import default_parameters
 
 PARAMS = default_parameters()
@@ -37,8 +36,8 @@ def fmu3(fmu_path) -> Path:
 # -- the files ---------------------------------------------------------------------------
 
 
-def test_both_files_validate_and_have_both_interfaces(fmu_path, fmu3):
-    assert validate_fmu(str(fmu_path)) == [] and validate_fmu(str(fmu3)) == []
+def test_both_files_have_both_interfaces(fmu_path, fmu3):
+    """(fmpy's validation of every file: test_platforms.py)"""
     md2, md3 = read_model_description(str(fmu_path)), read_model_description(str(fmu3))
     assert md2.fmiVersion == "2.0" and md3.fmiVersion == "3.0"
     for md in (md2, md3):
@@ -186,26 +185,7 @@ def test_directional_derivatives_are_the_finite_differences_and_agree_with_model
         all_live = film == "every-term"
         point(drv, V=4500.0 if all_live else 1000.0, params=SPECIMENS[film])
         assert drv.get("F_f") > 0.0
-        deps = declared_dependencies(drv)
-        inputs = [v.name for v in drv.md.modelVariables if v.causality == "input"]
-        states = [d.derivative.name for d in drv.derivatives]
-        knowns = inputs + (states if drv.me else [])
-        real = {v.name for v in drv.md.modelVariables if v.type in ("Real", "Float64")}
-        unknowns = [u for u in deps if u in real and (drv.me or not u.startswith("der("))]
-        checked = 0
-        for u in unknowns:
-            for k in knowns:
-                analytic = float(drv.dd([u], [k], [1.0])[0])
-                fd = central_difference(drv, u, k, None if k in states else input_step(drv, k))
-                declared = k in deps[u]
-                scale = max(abs(fd), abs(analytic))
-                if not declared:
-                    assert analytic == 0.0 and abs(fd) <= 1e-9 * max(1.0, abs(drv.get(u)) if not u.startswith("der(") else 1.0), \
-                        f"{u} depends on {k} ({fd:.3g}) but ModelStructure does not say so"
-                    continue
-                assert scale > 0.0 or not all_live, f"{u} is declared to depend on {k}, but does not"
-                assert analytic == pytest.approx(fd, rel=1e-6, abs=1e-9 * scale), f"d {u} / d {k}: {analytic} vs {fd}"
-                checked += 1
+        checked = check_directional_derivatives(drv, lambda k: input_step(drv, k), every_declared_live=all_live)
         # a seed vector: the derivative is linear in it
         pair = drv.dd(["F_f", "i_B"], ["x", "V_B"], [2.0, -3.0])
         expect = 2.0 * drv.dd(["F_f", "i_B"], ["x"], [1.0]) - 3.0 * drv.dd(["F_f", "i_B"], ["V_B"], [1.0])

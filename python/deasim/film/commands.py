@@ -4,7 +4,6 @@ printout; the work is in identify.py and report.py."""
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
