@@ -119,7 +119,8 @@ else
     build_sundials x86_64-windows cmake/toolchain-x86_64-w64-mingw32.cmake
     build_sundials aarch64-linux cmake/toolchain-aarch64-linux-gnu.cmake
     NATIVE_SUNDIALS=(-DSUNDIALS_ROOT="$ROOT/build/sundials/x86_64-linux/install"
-                     -DDEA_SUNDIALS_LICENSE="$ROOT/build/sources/sundials-$SUNDIALS_VERSION/LICENSE")
+                     -DDEA_SUNDIALS_LICENSE="$ROOT/build/sources/sundials-$SUNDIALS_VERSION/LICENSE"
+                     -DDEA_SUNDIALS_SOURCE_DIR="$ROOT/build/sources/sundials-$SUNDIALS_VERSION")
     # build dir, toolchain, FMI 2 platform, FMI 3 platform, binary extension
     CROSS_TARGETS=("build-x86_64-windows cmake/toolchain-x86_64-w64-mingw32.cmake win64 x86_64-windows .dll"
                    "build-aarch64-linux cmake/toolchain-aarch64-linux-gnu.cmake - aarch64-linux .so")

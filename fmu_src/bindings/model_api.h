@@ -26,7 +26,11 @@
 #include <stddef.h>
 #include <string.h>
 
+#ifdef MODEL_BINDING
 #include MODEL_BINDING
+#else /* a source FMU's build: its generated model_binding.h names the binding */
+#include "model_binding.h"
+#endif
 #include "solver.h"
 #include "solver_variables.h"
 

@@ -233,7 +233,34 @@ static size_t index_of(const VarInfo *v) { return (size_t)(v - VARS) + 1; }
 
 /* ---- FMI 2.0 ------------------------------------------------------------------------- */
 
-static void fmi2_capabilities(FILE *f, const char *kind)
+/* The C files of a source FMU (sources/, FMI 2.0.4 2.3 and 3.0 2.5), as the
+ * build lists them: one per line of a file. */
+#define MAX_SOURCE_FILES 128
+typedef struct {
+    char name[MAX_SOURCE_FILES][96];
+    size_t n;
+} SourceList;
+
+static int read_sources(const char *path, SourceList *list)
+{
+    list->n = 0;
+    FILE *f = fopen(path, "r");
+    if (!f) return perror(path), -1;
+    char line[256];
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        if (!line[0]) continue;
+        if (list->n == MAX_SOURCE_FILES || strlen(line) >= sizeof list->name[0]) {
+            fprintf(stderr, "%s: more than %d files or a name of 96 characters or more\n", path, MAX_SOURCE_FILES);
+            fclose(f);
+            return -1;
+        }
+        strcpy(list->name[list->n++], line);
+    }
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+static void fmi2_capabilities(FILE *f, const char *kind, const SourceList *sources)
 {
     fprintf(f, "  <%s modelIdentifier=\"%s\" needsExecutionTool=\"false\"\n", kind, MODEL_IDENTIFIER);
     if (strcmp(kind, "CoSimulation") == 0)
@@ -244,9 +271,16 @@ static void fmi2_capabilities(FILE *f, const char *kind)
         fprintf(f, "    completedIntegratorStepNotNeeded=\"%s\"\n", INST_NEEDS_COMPLETED_INTEGRATOR_STEP ? "false" : "true");
     fprintf(f, "    canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\"\n"
                "    canGetAndSetFMUstate=\"%s\" canSerializeFMUstate=\"%s\"\n"
-               "    providesDirectionalDerivative=\"%s\"/>\n",
+               "    providesDirectionalDerivative=\"%s\"",
             INST_CAN_GET_SET_STATE ? "true" : "false", INST_CAN_SERIALIZE_STATE ? "true" : "false",
             INST_PROVIDES_DIRECTIONAL_DERIVATIVES ? "true" : "false");
+    if (sources->n == 0) {
+        fputs("/>\n", f);
+        return;
+    }
+    fputs(">\n    <SourceFiles>\n", f);
+    for (size_t i = 0; i < sources->n; ++i) fprintf(f, "      <File name=\"%s\"/>\n", sources->name[i]);
+    fprintf(f, "    </SourceFiles>\n  </%s>\n", kind);
 }
 
 static void fmi2_dependencies(FILE *f, unsigned dep)
@@ -263,7 +297,7 @@ static void fmi2_dependencies(FILE *f, unsigned dep)
     fputs("\"", f);
 }
 
-static int write_fmi2(FILE *f, const char *tok)
+static int write_fmi2(FILE *f, const char *tok, const SourceList *sources)
 {
     fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     fprintf(f, "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"%s\" guid=\"%s\"\n  description=\"", MODEL_NAME, tok);
@@ -271,8 +305,8 @@ static int write_fmi2(FILE *f, const char *tok)
     fprintf(f, "\"\n  version=\"%s\" generationTool=\"deasim gen_model_description\"\n"
                "  variableNamingConvention=\"structured\" numberOfEventIndicators=\"%d\">\n",
             MODEL_VERSION, MODEL_NEVENT_INDICATORS);
-    fmi2_capabilities(f, "ModelExchange");
-    fmi2_capabilities(f, "CoSimulation");
+    fmi2_capabilities(f, "ModelExchange", sources);
+    fmi2_capabilities(f, "CoSimulation", sources);
     put_unit_definitions(f);
     fprintf(f, "  </UnitDefinitions>\n  <TypeDefinitions>\n");
     for (size_t u = 0; u < NUNITS; ++u) {
@@ -484,11 +518,14 @@ static int write_html(FILE *f, const char *tok)
 
 int main(int argc, char **argv)
 {
-    if (argc != 3 || (strcmp(argv[1], "token") && strcmp(argv[1], "fmi2") && strcmp(argv[1], "fmi3") &&
-                      strcmp(argv[1], "html"))) {
-        fprintf(stderr, "usage: %s token|fmi2|fmi3|html OUTPUT\n", argv[0]);
+    if (argc < 3 || argc > 4 || (strcmp(argv[1], "token") && strcmp(argv[1], "fmi2") && strcmp(argv[1], "fmi3") &&
+                                 strcmp(argv[1], "html"))) {
+        fprintf(stderr, "usage: %s token|fmi2|fmi3|html OUTPUT [SOURCES.txt: the source FMU's C files, fmi2]\n",
+                argv[0]);
         return 2;
     }
+    static SourceList sources; /* (large: not on the stack) */
+    if (argc == 4 && read_sources(argv[3], &sources) != 0) return 1;
     for (size_t i = 1; i < NVARS; ++i)
         if (VARS[i].vr <= VARS[i - 1].vr || VARS[i].vr == TIME_VR) {
             fprintf(stderr, "the variable table: value references must increase from 1 (%s)\n", VARS[i].name);
@@ -528,7 +565,7 @@ int main(int argc, char **argv)
         rc = 0;
     } else {
         rc = strcmp(argv[1], "html") == 0   ? write_html(f, tok)
-             : strcmp(argv[1], "fmi2") == 0 ? write_fmi2(f, tok)
+             : strcmp(argv[1], "fmi2") == 0 ? write_fmi2(f, tok, &sources)
                                             : write_fmi3(f, tok);
     }
     return fclose(f) == 0 ? rc : 1;
