@@ -1,10 +1,37 @@
 /* The rows the FMUs on the film share: the outputs of the film and the
  * frame (value references 101-122) and their parameters (2xx), for the
  * variable tables of the bindings (var_table.h), and the units.  F(field)
- * says where a field lives in the binding's structs; each binding defines
- * DEPS_<output>, what the output depends on in its own inputs and states. */
+ * says where a field lives in the binding's structs; DEPS_<output>, below,
+ * what the output depends on in the binding's own inputs and states. */
 #ifndef DEA_VARIABLES_H
 #define DEA_VARIABLES_H
+
+/* What each film output depends on, once for every model that has the film:
+ * in the binding's DEP_V_B, DEP_X, DEP_A (inputs, or states and what moves
+ * them), DEP_U (the charge), DEP_H (the histories) and DEP_ENERGY(EB | ERE |
+ * ERL | WEM) (the energy integrals' states). */
+#define DEPS_F_a (DEP_X | DEP_A | DEP_U | DEP_H)
+#define DEPS_F_f (DEP_X | DEP_U | DEP_H)
+#define DEPS_F_ve (DEP_X | DEP_H)
+#define DEPS_F_em (DEP_X | DEP_U)
+#define DEPS_F_s (DEP_X | DEP_A)
+#define DEPS_q DEP_U /* the charge is a state: no input moves it instantly */
+#define DEPS_V_DE (DEP_X | DEP_U)
+#define DEPS_i_B (DEP_V_B | DEP_X | DEP_U)
+#define DEPS_C_DE (DEP_X)
+#define DEPS_lambda (DEP_X)
+#define DEPS_E_field (DEP_X | DEP_U)
+#define DEPS_z (DEP_X)
+#define DEPS_sigma_ve (DEP_X | DEP_H)
+#define DEPS_P_B (DEP_V_B | DEP_X | DEP_U)
+#define DEPS_W_es (DEP_X | DEP_U)
+#define DEPS_E_B (DEP_ENERGY(EB))
+#define DEPS_E_RE (DEP_ENERGY(ERE))
+#define DEPS_E_RL (DEP_ENERGY(ERL))
+#define DEPS_W_em (DEP_ENERGY(WEM))
+#define DEPS_U_s (DEP_X)
+#define DEPS_theta_c (DEP_X)
+#define DEPS_theta_r (DEP_X)
 
 #define DEA_OUTPUT_ROWS(X, F) \
     X(101, "F_a", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, F(F_a), "N", 0, RANGE_ANY, DEPS_F_a, 0, "Available thrust F_f + F_s, the force the user supplies at the platform") \

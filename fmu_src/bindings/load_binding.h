@@ -59,29 +59,9 @@ typedef LoadOutputPartials ModelOutputPartials;
 
 /* The film's outputs are LoadOutputs.film, its parameters LoadParams.film. */
 #define LOAD_FILM_FIELD(f) film.f
-/* What the film's outputs depend on, now that x and v are states. */
-#define DEPS_F_a (DEP_X | DEP_U | DEP_H | DEP_A)
-#define DEPS_F_f (DEP_X | DEP_U | DEP_H)
-#define DEPS_F_ve (DEP_X | DEP_H)
-#define DEPS_F_em (DEP_X | DEP_U)
-#define DEPS_F_s (DEP_X | DEP_A)
-#define DEPS_q DEP_U /* the charge is a state: no input moves it instantly */
-#define DEPS_V_DE (DEP_X | DEP_U)
-#define DEPS_i_B (DEP_V_B | DEP_X | DEP_U)
-#define DEPS_C_DE (DEP_X)
-#define DEPS_lambda (DEP_X)
-#define DEPS_E_field (DEP_X | DEP_U)
-#define DEPS_z (DEP_X)
-#define DEPS_sigma_ve (DEP_X | DEP_H)
-#define DEPS_P_B (DEP_V_B | DEP_X | DEP_U)
-#define DEPS_W_es (DEP_X | DEP_U)
-#define DEPS_E_B (DEP_ST(LS_EB))
-#define DEPS_E_RE (DEP_ST(LS_ERE))
-#define DEPS_E_RL (DEP_ST(LS_ERL))
-#define DEPS_W_em (DEP_ST(LS_WEM))
-#define DEPS_U_s (DEP_X)
-#define DEPS_theta_c (DEP_X)
-#define DEPS_theta_r (DEP_X)
+/* The energies' states, for DEA_OUTPUT_DEPS (dea_variables.h): what the film's outputs depend
+ * on, now that x and v are states. */
+#define DEP_ENERGY(name) DEP_ST(LS_##name)
 
 #define MODEL_VARIABLES(X) \
     X(VR_V_B, "V_B", REAL, INPUT, CONTINUOUS, EXACT, MODEL, V_B, "V", 0.0, RANGE_ANY, DEP_NONE, 0, "Voltage of the ideal HV source, held until set again") \

@@ -134,6 +134,7 @@ void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, 
 void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
                             const double *y, double *rates)
 {
+#if MODEL_NQUAD > 0
     double whole[MODEL_NSTATES], all[MODEL_NSTATES];
     int n_quad;
     const int n = model_whole_state(m, y, whole, &n_quad);
@@ -141,6 +142,9 @@ void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t,
     /* a copy of constant size in the common case (inlined) */
     if (n == MODEL_NSOLVED && n_quad == MODEL_NQUAD) memcpy(rates, all + MODEL_NSOLVED, sizeof(double) * MODEL_NQUAD);
     else memcpy(rates, all + n, sizeof(double) * (size_t)n_quad);
+#else
+    (void)m, (void)tr, (void)t, (void)ref, (void)y, (void)rates; /* every state solved: no quadratures */
+#endif
 }
 #endif
 
