@@ -395,6 +395,13 @@ endif()
 if(DEA_CROSS)
   return()
 endif()
+# the same driver with one callgrind dump per doStep (./build.sh bench: the load FMU's steps)
+if(EXISTS /usr/include/valgrind/callgrind.h)
+  add_executable(run_cycle_steps bench/run_cycle.c)
+  target_compile_definitions(run_cycle_steps PRIVATE DEA_STEP_DUMPS)
+  target_include_directories(run_cycle_steps PRIVATE ${FMI_HEADERS_DIR})
+  target_link_libraries(run_cycle_steps PRIVATE ${CMAKE_DL_LIBS})
+endif()
 
 # C unit tests of each subsystem, run by ctest.
 enable_testing()

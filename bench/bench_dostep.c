@@ -2,7 +2,9 @@
  * between steps: the FMU is loaded with dlopen like any FMI master does.
  *
  * Usage: bench_dostep FMU_BINARY.so GUID [repeats [tolerance [max_order [step]]]], GUID - for the
- * built one; with a step (s), only the default cycle at that communication step (for callgrind)
+ * built one; with a step (s), only the default cycle at that communication step (for callgrind);
+ *        bench_dostep FMU_BINARY.so GUID jump V h     (a voltage jump to V and back, for callgrind)
+ *        bench_dostep FMU_BINARY.so GUID wall h R     (each doStep's wall time, the minimum of R runs)
  * Prints, for communication steps of 1 ms and 10 ms, the median ns per
  * doStep (inputs set before each), and CVODE's steps, RHS and Jacobian
  * evaluations and restarts per doStep. */
@@ -156,15 +158,85 @@ static int run_cycle(const Api *f, fmi2Component c, const Cycle *cyc, double h, 
     return 0;
 }
 
+static int start_run(const Api *f, fmi2Component c, double tol, double x0)
+{
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
+    f->Reset(c);
+    f->SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
+    f->EnterInit(c);
+    const double init[4] = {0.0, x0, 0.0, 0.0};
+    f->SetReal(c, in_vr, 4, init);
+    return f->ExitInit(c) > fmi2Warning;
+}
+
+/* A voltage jump at rest: x held at 14 mm, 0 V until 0.1 s, V from 0.1 s
+ * to 1.1 s, 0 V again to 2.1 s, in steps of h; one dump per doStep under
+ * callgrind (the cost of the steps around switching on and off). */
+static int run_jump(const Api *f, fmi2Component c, double V, double h, double tol)
+{
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
+    if (start_run(f, c, tol, 0.014)) return 1;
+    const long n = (long)(2.1 / h + 0.5);
+    for (long i = 0; i < n; ++i) {
+        const double t = (double)i * h;
+        const double u[4] = {t >= 0.1 - 0.5 * h && t < 1.1 - 0.5 * h ? V : 0.0, 0.014, 0.0, 0.0};
+        f->SetReal(c, in_vr, 4, u);
+        if (f->DoStep(c, t, h, fmi2True) > fmi2Warning) return fprintf(stderr, "fmi2DoStep failed at t = %g\n", t), 1;
+        STEP_DONE();
+    }
+    printf("%ld steps of %g s: 0 V, %g V at 0.1 s, 0 V at 1.1 s\n", n, h, V);
+    return 0;
+}
+
+/* The wall time of each doStep of the work cycle at step h: the minimum of
+ * `repeats` runs for each step (a shared machine's interruptions fall out),
+ * then the worst of those, where, the 99.99th percentile and the mean. */
+static int run_wall(const Api *f, fmi2Component c, const Cycle *cyc, double h, int repeats, double tol)
+{
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
+    const long n = (long)(2.0 * cyc->t_move / h + 0.5);
+    double *best = malloc(sizeof(double) * (size_t)n), *sorted = malloc(sizeof(double) * (size_t)n);
+    if (!best || !sorted) return free(best), free(sorted), 1;
+    for (long i = 0; i < n; ++i) best[i] = 1e300;
+    for (int r = 0; r < repeats; ++r) {
+        if (start_run(f, c, tol, cyc->x0)) return free(best), free(sorted), 1;
+        for (long i = 0; i < n; ++i) {
+            const double t = (double)i * h;
+            double u[4];
+            cycle_state(cyc, t, &u[1], &u[2], &u[3], &u[0]);
+            f->SetReal(c, in_vr, 4, u);
+            const double t0 = now_ns();
+            const fmi2Status st = f->DoStep(c, t, h, fmi2True);
+            const double dt = now_ns() - t0;
+            if (st > fmi2Warning) return fprintf(stderr, "fmi2DoStep failed at t = %g\n", t), free(best), free(sorted), 1;
+            if (dt < best[i]) best[i] = dt;
+        }
+    }
+    long worst = 0;
+    double sum = 0.0;
+    for (long i = 0; i < n; ++i) {
+        sorted[i] = best[i], sum += best[i];
+        if (best[i] > best[worst]) worst = i;
+    }
+    qsort(sorted, (size_t)n, sizeof(double), cmp);
+    const long p = (long)(0.9999 * (double)(n - 1) + 0.5);
+    printf("wall %g s steps: worst %.0f ns at t = %.3f s, p99.99 %.0f ns, mean %.0f ns (each step the minimum of %d "
+           "runs)\n", h, best[worst], (double)worst * h, sorted[p], sum / (double)n, repeats);
+    free(best), free(sorted);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
         fprintf(stderr, "usage: %s FMU_BINARY.so GUID [repeats]\n", argv[0]);
         return 2;
     }
-    const int repeats = argc > 3 ? atoi(argv[3]) : 5;
-    const double tol = argc > 4 ? atof(argv[4]) : 1e-6;
-    const int max_order = argc > 5 ? atoi(argv[5]) : 5;
+    /* the other modes: `jump V h` and `wall h repeats` */
+    const int jump = argc > 5 && strcmp(argv[3], "jump") == 0, wall = argc > 5 && strcmp(argv[3], "wall") == 0;
+    const int repeats = argc > 3 && !jump && !wall ? atoi(argv[3]) : 5;
+    const double tol = argc > 4 && !jump && !wall ? atof(argv[4]) : 1e-6;
+    const int max_order = argc > 5 && !jump && !wall ? atoi(argv[5]) : 5;
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) {
         fprintf(stderr, "dlopen: %s\n", dlerror());
@@ -184,6 +256,13 @@ int main(int argc, char **argv)
     Api api = {fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2SetReal,
                fmi2GetReal, fmi2GetInteger, fmi2SetInteger, fmi2DoStep, fmi2Reset};
     const Cycle cyc = make_cycle(0.8e-3);
+    if (jump || wall) {
+        const int rc = jump ? run_jump(&api, c, atof(argv[4]), atof(argv[5]), tol)
+                            : run_wall(&api, c, &cyc, atof(argv[4]), atoi(argv[5]), tol);
+        fmi2FreeInstance(c);
+        dlclose(lib);
+        return rc;
+    }
     if (argc > 6) { /* one communication step only */
         const int rc = run_cycle(&api, c, &cyc, atof(argv[6]), repeats, tol, max_order, 0);
         fmi2FreeInstance(c);

@@ -32,6 +32,16 @@ static void *symbol(Library lib, const char *name) { return dlsym(lib, name); }
 #include "fmi2Functions.h"
 #include "fmi3Functions.h"
 
+/* Built as run_cycle_steps (natively, with valgrind's header), the cost of
+ * each doStep is dumped on its own under callgrind: the per-step counts of
+ * the load FMU in ./build.sh bench.  Otherwise the macro does nothing. */
+#ifdef DEA_STEP_DUMPS
+#include <valgrind/callgrind.h>
+#define STEP_DONE() CALLGRIND_DUMP_STATS
+#else
+#define STEP_DONE() ((void)0)
+#endif
+
 #define NOUT 22 /* the first FMU's Real outputs, value references 101 to 122 */
 
 static void log2_quiet(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
@@ -103,6 +113,7 @@ static const fmi2ValueReference STAT_VR[4] = {131, 132, 133, 134};
 
 static void after_step(Run *r)
 {
+    STEP_DONE();
     r->digest = fnv(r->digest, r->out, r->nout);
     track_peaks(r->peak, r->out, r->nout);
 }

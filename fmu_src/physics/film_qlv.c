@@ -52,11 +52,6 @@ OgdenPrestretched ogden_in(const OgdenParams *p, Deformation mode, double lambda
     return o;
 }
 
-OgdenPrestretched ogden_prestretch(const OgdenParams *p, double lambda_p)
-{
-    return ogden_in(p, DEFORMATION_PURE_SHEAR, lambda_p);
-}
-
 /* lambda^alpha_k, and whether its reciprocal is representable: then
  * (lambda lambda_p)^-alpha_k = lambda_p^-alpha_k / lambda^alpha_k, one
  * exponential for both powers of the term. */

@@ -58,7 +58,6 @@ typedef struct {
 /* The exponent of lambda in the thickness stretch lambda_3 (up to the
  * prestretch): 1 in pure shear, 1/2 uniaxial, 2 equibiaxial. */
 double deformation_thinning(Deformation mode);
-OgdenPrestretched ogden_prestretch(const OgdenParams *p, double lambda_p);
 /* The law in any deformation (lambda_p is used in pure shear only). */
 OgdenPrestretched ogden_in(const OgdenParams *p, Deformation mode, double lambda_p);
 /* eqs. (13) and (17) at the prestretch: the same values as ogden_stress and

@@ -114,12 +114,6 @@ static void store(const SpecimenOutputs *out, size_t k, double lambda, double si
     if (out->slack) out->slack[k] = (unsigned char)slack;
 }
 
-int specimen_run(const SpecimenGeometry *g, const FilmLaw *law, size_t n, const double *t, const double *d,
-                 const SpecimenOutputs *out, char *msg, size_t msg_len)
-{
-    return specimen_run_with_step(g, law, SPECIMEN_STRETCH_STEP, n, t, d, out, msg, msg_len);
-}
-
 int specimen_run_with_step(const SpecimenGeometry *g, const FilmLaw *law, double stretch_step, size_t n,
                            const double *t, const double *d, const SpecimenOutputs *out, char *msg, size_t msg_len)
 {

@@ -47,13 +47,11 @@ int specimen_check(const SpecimenGeometry *g, const FilmLaw *law, char *msg, siz
 /* Runs the specimen over n samples of time t (strictly increasing) and
  * grip displacement d (m), the displacement moving linearly in time between
  * samples; at t[0] the film has rested at d[0] for ever (relaxed).  Each
- * output array may be NULL.  Returns 0, or -1 with a message (a stretch
- * that is not > 0, a time that does not increase, a non-finite value). */
-int specimen_run(const SpecimenGeometry *g, const FilmLaw *law, size_t n, const double *t, const double *d,
-                 const SpecimenOutputs *out, char *msg, size_t msg_len);
-/* The same with the largest stretch substep over which sigma_e is taken as
- * linear in time (SPECIMEN_STRETCH_STEP by default; the error of the
- * hereditary integral falls as its square), in [1e-6, 1]. */
+ * output array may be NULL.  stretch_step is the largest stretch substep
+ * over which sigma_e is taken as linear in time (SPECIMEN_STRETCH_STEP by
+ * default; the error of the hereditary integral falls as its square), in
+ * [1e-6, 1].  Returns 0, or -1 with a message (a stretch that is not > 0, a
+ * time that does not increase, a non-finite value). */
 int specimen_run_with_step(const SpecimenGeometry *g, const FilmLaw *law, double stretch_step, size_t n,
                            const double *t, const double *d, const SpecimenOutputs *out, char *msg, size_t msg_len);
 #define SPECIMEN_STRETCH_STEP 4e-3
