@@ -77,9 +77,17 @@ def start_up(call: Callable[..., Any], fmi_version: int, tolerance: float, start
     call("exitInitializationMode")
 
 
+STEP_LOOP_ENV = "DEASIM_STEP_LOOP"  # "python": the Python loop even where libdeafilm is there
+
+
 def native_step_loop() -> Any:
     """libdeafilm's deasim_step_loop, or None where the library is missing
-    (the Python loop then runs, with the same calls and results)."""
+    or $DEASIM_STEP_LOOP is "python" (the Python loop then runs, with the
+    same calls and results)."""
+    import os
+
+    if os.environ.get(STEP_LOOP_ENV) == "python":
+        return None
     try:
         from deasim.runtime.native import library
 

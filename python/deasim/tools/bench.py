@@ -9,10 +9,12 @@ import statistics
 import subprocess
 import time
 from pathlib import Path
+from typing import Callable, TypeVar
 
 import numpy as np
 
 from deasim.runtime.actuator import Actuator
+from deasim.runtime.fmu import STEP_LOOP_ENV
 from deasim.runtime.resources import data_dir, default_fmu_path, default_parameters
 from deasim.experiments.scenarios import work_cycle_profiles
 
@@ -125,38 +127,53 @@ def callgrind_per_step(steps: tuple[float, ...] = (1e-3, 1e-2, 0.1)) -> tuple[st
     return "\n".join(lines), per_step
 
 
-def step_costs(h: float) -> np.ndarray | None:
-    """Instructions of every fmi2DoStep of the default 6 kV work cycle at
-    step h, one callgrind dump per step (the C driver's client request,
-    counting inside fmi2DoStep only): deterministic, and the worst step is
-    seen, not only the mean. None without valgrind or the driver."""
-    import shutil
+def _per_step_counts(command: list[str], n: int) -> np.ndarray | None:
+    """Instructions inside fmi2DoStep of each of the first n doSteps of a
+    driver that dumps callgrind's count after each (its client request):
+    deterministic, and the worst step is seen, not only the mean."""
     import tempfile
 
+    with tempfile.TemporaryDirectory() as tmp:
+        out_file = Path(tmp) / "steps.out"
+        run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
+                              "--toggle-collect=fmi2DoStep", "--combine-dumps=yes", "--dump-instr=no",
+                              "--dump-line=no", *command], capture_output=True, text=True, timeout=1800)
+        if run.returncode != 0 or not out_file.exists():
+            return None
+        with open(out_file) as fh:
+            counts = [int(line.split()[1]) for line in fh if line.startswith("summary:")]
+    return np.asarray(counts[:n], dtype=float) if len(counts) >= n else None
+
+
+T = TypeVar("T")
+
+
+def _position_binary(run: Callable[[str, str], T]) -> T:
+    """run(binary, token) on the packaged position FMU's Linux binary."""
+    import shutil
+
     from fmpy import extract, read_model_description
+
+    fmu = default_fmu_path()
+    unzipped = extract(str(fmu))
+    try:
+        return run(str(Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA.so"),
+                   read_model_description(str(fmu)).guid)
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+
+
+def step_costs(h: float) -> np.ndarray | None:
+    """Instructions of every fmi2DoStep of the default 6 kV work cycle at
+    step h (the C driver's per-step dumps). None without valgrind or the
+    driver."""
+    import shutil
 
     exe = data_dir() / "bench_dostep"
     if shutil.which("valgrind") is None or not exe.exists():
         return None
-    fmu = default_fmu_path()
-    unzipped = extract(str(fmu))
-    with tempfile.TemporaryDirectory() as tmp:
-        out_file = Path(tmp) / "steps.out"
-        try:
-            so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA.so"
-            guid = read_model_description(str(fmu)).guid
-            run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
-                                  "--toggle-collect=fmi2DoStep", "--combine-dumps=yes", "--dump-instr=no",
-                                  "--dump-line=no", str(exe), str(so), guid, "1", "1e-6", "5", repr(h)],
-                                 capture_output=True, text=True, timeout=1800)
-            if run.returncode != 0 or not out_file.exists():
-                return None
-            with open(out_file) as fh:
-                counts = [int(line.split()[1]) for line in fh if line.startswith("summary:")]
-        finally:
-            shutil.rmtree(unzipped, ignore_errors=True)
     n = int(round(56.0 / h))  # the driver's cycle: 2 x 28 s; the last dump is the program's end
-    return np.asarray(counts[:n], dtype=float) if len(counts) >= n else None
+    return _position_binary(lambda so, guid: _per_step_counts([str(exe), so, guid, "1", "1e-6", "5", repr(h)], n))
 
 
 def step_cost_report(steps: tuple[float, ...] = (1e-3, 1e-2)) -> list[str]:
@@ -180,6 +197,77 @@ def step_cost_report(steps: tuple[float, ...] = (1e-3, 1e-2)) -> list[str]:
         lines.append("    voltage on at 0 s, the first steps: " + ", ".join(f"{v:,.0f}" for v in a[:5]))
         lines.append("    voltage off at 28 s, the first steps: " + ", ".join(f"{v:,.0f}" for v in a[off:off + 5]))
     return lines
+
+
+def jump_costs(volts: float, h: float) -> np.ndarray | None:
+    """Instructions of every doStep of a voltage jump at rest (14 mm): 0 V,
+    `volts` from 0.1 s, 0 V from 1.1 s to 2.1 s, in steps of h."""
+    import shutil
+
+    exe = data_dir() / "bench_dostep"
+    if shutil.which("valgrind") is None or not exe.exists():
+        return None
+    n = int(round(2.1 / h))
+    return _position_binary(lambda so, guid: _per_step_counts([str(exe), so, guid, "jump", repr(volts), repr(h)], n))
+
+
+def jump_report(steps: tuple[float, ...] = (1e-3, 1e-2), volts: tuple[float, ...] = (1000.0, 3000.0, 6000.0)) -> list[str]:
+    """The steps around a voltage jump from 0 to 1, 3 and 6 kV and back."""
+    lines = []
+    for h in steps:
+        for V in volts:
+            a = jump_costs(V, h)
+            if a is None:
+                lines.append(f"  {h:g} s steps, 0 -> {V / 1e3:g} kV: no per-step counts")
+                continue
+            on, off = int(round(0.1 / h)), int(round(1.1 / h))
+            lines.append(f"  {h:g} s steps, 0 -> {V / 1e3:g} kV -> 0: worst {a.max():,.0f}; on: "
+                         + ", ".join(f"{v:,.0f}" for v in a[on:on + 4]) + "; off: "
+                         + ", ".join(f"{v:,.0f}" for v in a[off:off + 4]) + f"; at rest {np.median(a):,.0f}")
+    return lines
+
+
+def load_step_report(seconds: float = 1.0) -> list[str]:
+    """Every 1 ms doStep of the load FMU released at rest into its stop
+    (its impacts): the worst, where, p99.99, the mean and the five dearest."""
+    import shutil
+
+    from fmpy import extract, read_model_description
+
+    from deasim.runtime.resources import LOAD_MODEL, fmu_path
+
+    exe = Path(__file__).resolve().parents[3] / "build" / "run_cycle_steps"
+    if shutil.which("valgrind") is None or not exe.exists():
+        return ["  the load FMU: no per-step counts (valgrind or build/run_cycle_steps missing)"]
+    load = fmu_path(None, LOAD_MODEL, 2)
+    unzipped = extract(str(load))
+    try:
+        so = Path(unzipped) / "binaries" / "linux64" / "ConstantForceDEA_Load.so"
+        n = int(round(seconds / 1e-3))
+        a = _per_step_counts([str(exe), "2", str(so), read_model_description(str(load)).guid, "any", repr(seconds),
+                              "101"], n)
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+    if a is None:
+        return ["  the load FMU: callgrind gave no per-step counts"]
+    dearest = np.argsort(a)[::-1][:5]
+    return [f"  ConstantForceDEA_Load, 1 ms steps over {seconds:g} s from rest into its stop: worst {a.max():,.0f} at "
+            f"t = {1e-3 * int(np.argmax(a)):.3f} s, p99.99 {np.percentile(a, 99.99):,.0f}, mean {a.mean():,.0f}; "
+            "the dearest: " + ", ".join(f"{a[k]:,.0f} at {1e-3 * k:.3f} s" for k in sorted(dearest))]
+
+
+def wall_report(steps: tuple[float, ...] = (1e-3, 1e-2), runs: int = 5) -> list[str]:
+    """Each doStep's wall time on the default work cycle, the minimum of
+    `runs` runs per step (the C driver's wall mode)."""
+    exe = data_dir() / "bench_dostep"
+    if not exe.exists():
+        return ["  (the C driver is missing)"]
+
+    def run(so: str, guid: str) -> list[str]:
+        return [subprocess.run([str(exe), so, guid, "wall", repr(h), str(runs)], capture_output=True, text=True,
+                               timeout=1800).stdout.strip() for h in steps]
+
+    return [f"  {line}" for line in _position_binary(run)]
 
 
 def c_ns_per_step(text: str) -> dict[float, float]:
@@ -207,20 +295,46 @@ def actuator_run(dt: float, repeats: int, fmi: int) -> tuple[float, int]:
     return 1e6 * statistics.median(times) / n, n
 
 
+class python_step_loop:
+    """Within it, runs step in the Python loop instead of libdeafilm's C
+    loop (DEASIM_STEP_LOOP=python, inherited by worker processes): the
+    harness as it was, for before-and-after figures."""
+
+    def __enter__(self) -> None:
+        import os
+
+        self.saved = os.environ.get(STEP_LOOP_ENV)
+        os.environ[STEP_LOOP_ENV] = "python"
+
+    def __exit__(self, *exc: object) -> None:
+        import os
+
+        if self.saved is None:
+            os.environ.pop(STEP_LOOP_ENV, None)
+        else:
+            os.environ[STEP_LOOP_ENV] = self.saved
+
+
 def sweep_benchmark(runs: int = 100) -> list[str]:
     """ms per run of a `runs`-point Monte Carlo sweep of the thrust scenario
-    (the frame's three stiffnesses drawn), on 2 worker processes and on 1."""
+    (the frame's three stiffnesses drawn), on 2 worker processes and on 1,
+    with the harness's C step loop and with the Python one."""
+    import contextlib
+
     from deasim.tools.sweep import Spec, run_dask
 
     spec = Spec.from_dict({"scenario": "thrust", "vary": {f"frame.K{k}": {"normal": {"rel": 0.05}} for k in (1, 3)},
                            "samples": runs, "seed": 1, "summaries": ["on_thrust_mean_N", "on_thrust_band_N"]})
     lines = []
-    for workers in (2, 1):
-        t0 = time.perf_counter()
-        rows = run_dask(spec, None, workers)
-        seconds = time.perf_counter() - t0
-        lines.append(f"  {len(rows)}-run sweep of the thrust scenario on {workers} worker(s): "
-                     f"{1e3 * seconds / len(rows):.0f} ms per run ({seconds:.1f} s in all, cluster start-up included)")
+    for label, loop in (("C step loop", contextlib.nullcontext), ("Python step loop", python_step_loop)):
+        for workers in (2, 1):
+            with loop():
+                t0 = time.perf_counter()
+                rows = run_dask(spec, None, workers)
+                seconds = time.perf_counter() - t0
+            lines.append(f"  {len(rows)}-run sweep of the thrust scenario on {workers} worker(s), {label}: "
+                         f"{1e3 * seconds / len(rows):.0f} ms per run ({seconds:.1f} s in all, cluster start-up "
+                         "included)")
     return lines
 
 
@@ -346,10 +460,15 @@ def fit_benchmark() -> None:
         x = np.array([motion.state(float(tt))[0] for tt in t])
         data.append(Measurement(f"rh{s}", t, x, np.zeros(t.size), F + rng.normal(0, 0.05, t.size)))
     res = fit_film(data[0], data[1])
-    print(f"  fit of 8 constants on 2 ramp-hold tests ({sum(m.t.size for m in data)} samples): {res.seconds:.1f} s, "
-          f"{res.fmu_runs} FMU runs ({1e3 * res.seconds / res.fmu_runs:.1f} ms per run on 2 cores)")
+    print(f"  fit of 8 constants on 2 ramp-hold tests ({sum(m.t.size for m in data)} samples), C step loop: "
+          f"{res.seconds:.1f} s, {res.fmu_runs} FMU runs ({1e3 * res.seconds / res.fmu_runs:.1f} ms per run on 2 cores)")
     for name, seconds in res.stages.items():
         print(f"    {seconds:6.2f} s  {name}")
+    with python_step_loop():
+        before = fit_film(data[0], data[1])
+    print(f"  the same fit, Python step loop: {before.seconds:.1f} s, {before.fmu_runs} FMU runs "
+          f"({1e3 * before.seconds / before.fmu_runs:.1f} ms per run); the same constants: "
+          f"{before.values == res.values}")
 
 
 def _silent(*args: object) -> None:
@@ -368,6 +487,12 @@ def main(args: argparse.Namespace) -> int:
     print(cg_text)
     print("\n== callgrind, every doStep on its own: the worst step (a real-time target pays for it)")
     print("\n".join(step_cost_report()))
+    print("\n== callgrind, every doStep of a voltage jump at rest and back")
+    print("\n".join(jump_report()))
+    print("\n== callgrind, every doStep of the load FMU (its impacts at the stop)")
+    print("\n".join(load_step_report()))
+    print("\n== wall time of each doStep, the minimum of five runs per step (C driver)")
+    print("\n".join(wall_report()))
     print("\n== through Python: Actuator.run on the default work cycle, tolerance 1e-6, every output (median of runs)")
     for fmi in (2, 3):
         for dt in (1e-3, 1e-2):
