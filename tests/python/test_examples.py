@@ -71,3 +71,25 @@ def test_the_vhb_example_draws_the_readmes_figure_and_its_numbers(tmp_path):
     peaks = [float(v) for v in re.findall(r"F_f up to ([-0-9.e+]+) N", r.stdout)]
     assert len(peaks) == 2, r.stdout
     assert round(peaks[0]) == 10 and round(peaks[1], -1) == 260, peaks
+
+
+def test_the_real_time_example_is_the_position_control_scenario_bit_for_bit(tmp_path):
+    """examples/realtime/position_control_1khz.c runs the scenario's PI
+    controller from C, one step per period (here without waiting for the
+    1 kHz clock): every row equals deasim's own run of the scenario, and it
+    reports each step's cost against the 1 ms deadline."""
+    import numpy as np
+
+    from deasim.experiments.load_scenarios import position_control
+    from deasim.runtime.load import LoadActuator
+
+    csv_file = tmp_path / "rt.csv"
+    r = subprocess.run([sys.executable, str(EXAMPLES / "realtime" / "run_position_control_1khz.py"), "--no-wait",
+                        "--csv", str(csv_file)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "6000 periods of 1 ms" in r.stdout and "p99.99" in r.stdout and "misses" in r.stdout, r.stdout
+    c_rows = np.genfromtxt(csv_file, delimiter=",", names=True)
+    with LoadActuator() as act:
+        ours = position_control(act).runs["control"]
+    for name in ("time", "x_set", "x", "V_B", "F_ext", "error", "F_a"):
+        assert np.array_equal(c_rows[name], ours[name]), name
