@@ -123,7 +123,14 @@ static void restore_step_start(DynState *s, const StepStart *b)
 /* A step refused or failed (FMI 2.0.4 4.2.2 fmi2Discard, FMI 3.0 4.2.4): the
  * FMU stays exactly at the step's start; after a failed integration the
  * next step restarts the solver there. */
-static InstStatus step_refused(Instance *c, int restart)
+#if defined(__GNUC__)
+#define COLD_PATH __attribute__((cold))
+#define NOT_INLINED __attribute__((noinline))
+#else
+#define COLD_PATH
+#define NOT_INLINED
+#endif
+static COLD_PATH InstStatus step_refused(Instance *c, int restart)
 {
     if (restart) c->s.restart_pending = 1;
     c->s.mode = MODE_STEP_FAILED;
@@ -322,7 +329,10 @@ static InstStatus finish_step(Instance *c, const char *fn, const ModelTrajectory
     return step_refused(c, 1);
 }
 
-InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstStepResult *result)
+/* Kept out of the shims' doStep (not inlined into it): with its four parts
+ * inlined in turn it costs 6 fewer instructions per 1 ms step that way
+ * (callgrind, 2,756 against 2,762). */
+NOT_INLINED InstStatus inst_do_step(Instance *c, const char *fn, double t, double h, InstStepResult *result)
 {
     result->early_return = 0;
     result->terminate = 0;
