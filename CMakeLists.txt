@@ -100,7 +100,7 @@ if(DEA_SUNDIALS_SOURCE_DIR)
   set(DEA_CVODE_PUBLIC_sunlinsol ${si}/sunlinsol/sunlinsol_dense.h)
   set(DEA_CVODE_PUBLIC_sunnonlinsol ${si}/sunnonlinsol/sunnonlinsol_newton.h)
   set(DEA_CVODE_PUBLIC_FOLDERS cvode sundials nvector sunmatrix sunlinsol sunnonlinsol)
-  file(GLOB DEA_OWN_HEADERS fmu_src/core/*.h fmu_src/bindings/*.h fmu_src/physics/*.h fmu_src/solver/*.h
+  file(GLOB DEA_OWN_HEADERS CONFIGURE_DEPENDS fmu_src/core/*.h fmu_src/bindings/*.h fmu_src/physics/*.h fmu_src/solver/*.h
        fmu_src/common/*.h)
 endif()
 
@@ -203,7 +203,7 @@ endfunction()
 # with the files they depend on (NAME_SOURCE_DEPENDS).
 function(fmu_sources NAME BINDING_HEADER BINDING_SOURCE gen_dir)
   get_filename_component(binding_dir "${BINDING_SOURCE}" DIRECTORY)
-  file(GLOB binding_headers "${binding_dir}/*.h")
+  file(GLOB binding_headers CONFIGURE_DEPENDS "${binding_dir}/*.h")
   set(own "")
   foreach(f ${DEA_CORE_SOURCES} ${BINDING_SOURCE} fmu_src/bindings/var_table.c ${DEA_PHYSICS_SOURCES}
             fmu_src/solver/cvode_driver.c)

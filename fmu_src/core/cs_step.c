@@ -1,5 +1,5 @@
-/* The Co-Simulation step: the FMU's clock, continuation, the solver's horizon past t+h, the model's events, early return, Discard. (instance core, instance_internal.h) */
-#include "instance_internal.h"
+/* The Co-Simulation step: the FMU's clock, continuation, the solver's horizon past t+h, the model's events, early return, Discard. (instance core, core_internal.h) */
+#include "core_internal.h"
 
 #include <float.h>
 #include <math.h>

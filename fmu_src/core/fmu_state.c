@@ -1,5 +1,5 @@
-/* The FMU state: get, set, free, validate, serialize. (instance core, instance_internal.h) */
-#include "instance_internal.h"
+/* The FMU state: get, set, free, validate, serialize. (instance core, core_internal.h) */
+#include "core_internal.h"
 
 #include <float.h>
 #include <math.h>

@@ -1,4 +1,4 @@
-/* The version-neutral instance core (instance.h), on one model binding
+/* The version-neutral instance core (core_api.h), on one model binding
  * (model_api.h).  Shape (after the Modelica Reference-FMUs' split of the
  * instance from its FMI 2 / FMI 3 functions, with CVODE instead of their
  * Euler steps): the shims check their standard's call-state masks and call
@@ -7,7 +7,7 @@
  *
  * The dynamic state that an FMU state saves and the serialized blob holds is
  * DynState: plain data, no pointers. */
-#include "instance_internal.h"
+#include "core_internal.h"
 
 #include <math.h>
 #include <stdarg.h>

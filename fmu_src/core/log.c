@@ -1,7 +1,7 @@
 /* The instance's log: a message of a category to the environment's
  * logger when that category is on (FMI 2.0.4 2.1.5, FMI 3.0 2.3.5).  The
  * bottom of the core: every other unit logs, this one calls none of them. */
-#include "instance_internal.h"
+#include "core_internal.h"
 
 #include <stdarg.h>
 #include <stdio.h>

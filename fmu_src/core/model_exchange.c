@@ -1,5 +1,5 @@
-/* Model Exchange: states, derivatives, nominals, event indicators, the event and continuous-time modes. (instance core, instance_internal.h) */
-#include "instance_internal.h"
+/* Model Exchange: states, derivatives, nominals, event indicators, the event and continuous-time modes. (instance core, core_internal.h) */
+#include "core_internal.h"
 
 #include <float.h>
 #include <math.h>

@@ -1,5 +1,5 @@
-/* The outputs of a state and the point they are evaluated at; the model's warnings. (instance core, instance_internal.h) */
-#include "instance_internal.h"
+/* The outputs of a state and the point they are evaluated at; the model's warnings. (instance core, core_internal.h) */
+#include "core_internal.h"
 
 #include <float.h>
 #include <math.h>

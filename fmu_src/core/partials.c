@@ -1,5 +1,5 @@
-/* Directional derivatives of the outputs and the state derivatives. (instance core, instance_internal.h) */
-#include "instance_internal.h"
+/* Directional derivatives of the outputs and the state derivatives. (instance core, core_internal.h) */
+#include "core_internal.h"
 
 #include <float.h>
 #include <math.h>

@@ -1,7 +1,7 @@
 /* The variable table of the model binding (MODEL_VARIABLES), its lookup by
  * value reference, and where each stored variable lives in a DynState:
  * below every unit that gets, sets, checks or saves a variable. */
-#include "instance_internal.h"
+#include "core_internal.h"
 
 #include <stddef.h>
 

@@ -1,5 +1,5 @@
-/* Getters and setters: values by reference, inputs as a trajectory. (instance core, instance_internal.h) */
-#include "instance_internal.h"
+/* Getters and setters: values by reference, inputs as a trajectory. (instance core, core_internal.h) */
+#include "core_internal.h"
 
 #include <float.h>
 #include <math.h>

@@ -8,7 +8,7 @@
 
 #include "fmi2Functions.h"
 
-#include "instance.h"
+#include "core_api.h"
 
 /* ---- which calls each interface allows in which mode ----------------------------
  * FMI 2.0.4, 3.2.3 (Model Exchange) and 4.2.4 (Co-Simulation), the tables of

@@ -9,7 +9,7 @@
 
 #include "fmi3Functions.h"
 
-#include "instance.h"
+#include "core_api.h"
 
 #define CS INST_CS
 #define ME INST_ME

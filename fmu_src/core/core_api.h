@@ -5,8 +5,8 @@
  * FMI 2 and FMI 3 shims only translate signatures, check the call-state
  * masks of their standard and map the statuses; every rule about values
  * lives here.  An instance owns all it uses: no global mutable state. */
-#ifndef INSTANCE_H
-#define INSTANCE_H
+#ifndef CORE_API_H
+#define CORE_API_H
 
 #include <stddef.h>
 #include <stdio.h> /* __MINGW_PRINTF_FORMAT, where there is one */

@@ -1,4 +1,4 @@
-/* What the files of the instance core share (not an interface: instance.h
+/* What the files of the instance core share (not an interface: core_api.h
  * is).  The core is one job per file:
  *   instance.c        the variable table, logging, defaults, the model and
  *                     solver, the life cycle, initialisation, reset, the clock
@@ -8,13 +8,13 @@
  *   model_exchange.c  Model Exchange
  *   partials.c        directional derivatives
  *   fmu_state.c       the FMU state and its blob */
-#ifndef INSTANCE_INTERNAL_H
-#define INSTANCE_INTERNAL_H
+#ifndef CORE_INTERNAL_H
+#define CORE_INTERNAL_H
 
 #include <stddef.h>
 #include <stdint.h>
 
-#include "instance.h"
+#include "core_api.h"
 #include "model_api.h"
 #include "solver.h"
 #include "text.h"
