@@ -13,33 +13,9 @@
  * seed's pure shear.  0, or -1 with the message. */
 int dea_law_check(const DeaParams *p, char *msg, size_t msg_len)
 {
-    const int extra_terms = p->prony.c3 != 0.0 || p->prony.c4 != 0.0;
-    const double c_sum = p->prony.c1 + p->prony.c2 + p->prony.c3 + p->prony.c4;
-    if (extra_terms && c_sum > 1.0) {
-        snprintf(msg, msg_len,
-                 "prony.c1 + prony.c2 + prony.c3 + prony.c4 = %s (c1 = %s, c2 = %s, c3 = %s, c4 = %s) is out of "
-                 "range: allowed range is [0, 1], so that c0 = 1 - sum c_i >= 0 (eq. 14)",
-                 TXT_NUM(c_sum), TXT_NUM(p->prony.c1), TXT_NUM(p->prony.c2), TXT_NUM(p->prony.c3),
-                 TXT_NUM(p->prony.c4));
-        return -1;
-    }
-    if (c_sum > 1.0) {
-        snprintf(msg, msg_len,
-                 "prony.c1 + prony.c2 = %s (c1 = %s, c2 = %s) is out of range: allowed range "
-                 "is [0, 1], so that c0 = 1 - c1 - c2 >= 0 (eq. 14)",
-                 TXT_NUM(c_sum), TXT_NUM(p->prony.c1), TXT_NUM(p->prony.c2));
-        return -1;
-    }
-    /* eq. (13) is a stable (increasing) elastic response when every term is */
-    const double ma1 = p->ogden.mu1 * p->ogden.alpha1, ma2 = p->ogden.mu2 * p->ogden.alpha2,
-                 ma3 = p->ogden.mu3 * p->ogden.alpha3;
-    if (ma1 < 0.0 || ma2 < 0.0 || ma3 < 0.0 || !(ma1 + ma2 + ma3 > 0.0)) {
-        snprintf(msg, msg_len,
-                 "ogden.mu1 * ogden.alpha1 = %s, ogden.mu2 * ogden.alpha2 = %s and ogden.mu3 * ogden.alpha3 = %s "
-                 "are out of range: each must be >= 0 and their sum > 0 for a stable elastic response (eq. 13)",
-                 TXT_NUM(ma1), TXT_NUM(ma2), TXT_NUM(ma3));
-        return -1;
-    }
+    const OgdenParams ogden = dea_ogden_law(p);
+    const PronyParams prony = dea_prony_law(p);
+    if (qlv_law_check(&ogden, &prony, msg, msg_len) != 0) return -1;
 
     const Deformation mode = (Deformation)p->film.deformation;
     if (mode != DEFORMATION_PURE_SHEAR && p->film.lambda_p != 1.0) {

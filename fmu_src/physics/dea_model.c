@@ -62,17 +62,12 @@ static void assemble(const DeaParams *p, DeaModel *m)
     m->thinning = deformation_thinning(mode);
     m->slack = p->film.slack != 0;
     m->circ = (FilmCircuit){p->elec.R_E, p->elec.R_L};
-    /* the third Ogden term costs nothing unless it is given (mu3 != 0) */
-    m->ogden = (OgdenParams){p->ogden.mu3 != 0.0 ? 3 : 2, {p->ogden.mu1, p->ogden.mu2, p->ogden.mu3},
-                             {p->ogden.alpha1, p->ogden.alpha2, p->ogden.alpha3}};
+    m->ogden = dea_ogden_law(p);
     m->ogden_film = ogden_in(&m->ogden, mode, p->film.lambda_p);
-    /* branches 3 and 4 cost nothing unless given (c3, c4 != 0); then CVODE
-     * solves every state, since their histories follow the energies in the
-     * state vector */
-    const int n_prony = p->prony.c4 != 0.0 ? 4 : p->prony.c3 != 0.0 ? 3 : 2;
-    m->prony = (PronyParams){n_prony, {p->prony.c1, p->prony.c2, p->prony.c3, p->prony.c4},
-                             {p->prony.nu1, p->prony.nu2, p->prony.nu3, p->prony.nu4}};
-    m->all_solved = n_prony > 2;
+    /* with branches 3 or 4 CVODE solves every state, since their histories
+     * follow the energies in the state vector */
+    m->prony = dea_prony_law(p);
+    m->all_solved = m->prony.n > 2;
     m->frame = (FrameParams){p->frame.r_c, p->frame.r_r, p->frame.r_s0,
                              {p->frame.K1, p->frame.K2, p->frame.K3}};
     m->frame_enabled = p->frame.enabled != 0;

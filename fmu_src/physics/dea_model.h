@@ -143,6 +143,22 @@ double dea_trajectory_velocity(const DeaTrajectory *tr, double t);
 /* Smallest and largest position over [t_from, t_to]. */
 void dea_trajectory_range(const DeaTrajectory *tr, double t_from, double t_to, double *x_min, double *x_max);
 
+/* The film's law from the parameters, as the model uses it: the third
+ * Ogden term only where it is given (mu3 != 0), the third and fourth Prony
+ * branches only where they are (c3, c4 != 0), so that the seed's film pays
+ * nothing for them. */
+static inline OgdenParams dea_ogden_law(const DeaParams *p)
+{
+    return (OgdenParams){p->ogden.mu3 != 0.0 ? 3 : 2, {p->ogden.mu1, p->ogden.mu2, p->ogden.mu3},
+                         {p->ogden.alpha1, p->ogden.alpha2, p->ogden.alpha3}};
+}
+static inline PronyParams dea_prony_law(const DeaParams *p)
+{
+    return (PronyParams){p->prony.c4 != 0.0 ? 4 : p->prony.c3 != 0.0 ? 3 : 2,
+                         {p->prony.c1, p->prony.c2, p->prony.c3, p->prony.c4},
+                         {p->prony.nu1, p->prony.nu2, p->prony.nu3, p->prony.nu4}};
+}
+
 /* Builds the model from parameters that each lie in their physical range
  * (the binding's table checks those one by one), checking what only holds
  * together: c1 + c2 <= 1, a stable Ogden response, the Maxwell stress at

@@ -2,6 +2,10 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "text.h"
 
 double deformation_thinning(Deformation mode)
 {
@@ -225,3 +229,40 @@ double qlv_force(double z_ref, double y_ref, double lambda, double sigma)
 {
     return z_ref * y_ref / lambda * sigma;
 }
+
+int qlv_law_check(const OgdenParams *o, const PronyParams *p, char *msg, size_t msg_len)
+{
+    /* eq. (13) is a stable (increasing) elastic response when every term is */
+    double stable = 0.0;
+    for (int k = 0; k < o->n; ++k) {
+        const double ma = o->mu[k] * o->alpha[k];
+        if (!(isfinite(o->mu[k]) && isfinite(o->alpha[k]) && ma >= 0.0)) {
+            snprintf(msg, msg_len,
+                     "ogden.mu%d * ogden.alpha%d = %s is out of range: allowed range is [0, inf), each term "
+                     "increasing for a stable elastic response (eq. 13)", k + 1, k + 1, TXT_NUM(ma));
+            return -1;
+        }
+        stable += ma;
+    }
+    if (!(stable > 0.0)) {
+        snprintf(msg, msg_len, "the sum of ogden.mu_k * ogden.alpha_k = %s is out of range: allowed range is (0, inf) "
+                 "for a stable elastic response (eq. 13)", TXT_NUM(stable));
+        return -1;
+    }
+    /* eq. (14): c0 = 1 - sum c_i >= 0 */
+    double c_sum = 0.0;
+    for (int i = 0; i < p->n; ++i) c_sum += p->c[i];
+    if (!(c_sum <= 1.0)) {
+        char names[96] = "", values[160] = "";
+        for (int i = 0; i < p->n; ++i) {
+            const size_t a = strlen(names), b = strlen(values);
+            snprintf(names + a, sizeof names - a, "%sprony.c%d", i ? " + " : "", i + 1);
+            snprintf(values + b, sizeof values - b, "%sc%d = %s", i ? ", " : "", i + 1, TXT_NUM(p->c[i]));
+        }
+        snprintf(msg, msg_len, "%s = %s (%s) is out of range: allowed range is [0, 1], so that c0 = 1 - sum c_i >= 0 "
+                 "(eq. 14)", names, TXT_NUM(c_sum), values);
+        return -1;
+    }
+    return 0;
+}
+

@@ -22,6 +22,8 @@
 #ifndef FILM_QLV_H
 #define FILM_QLV_H
 
+#include <stddef.h>
+
 #define OGDEN_MAX_TERMS 3
 #define PRONY_MAX_TERMS 4
 
@@ -98,5 +100,11 @@ void qlv_history_advance_with(const PronyParams *p, const double *decay, double 
                               double dt, double *h);
 /* Force from stress with the current cross-section z' y' / lambda, eq. (23). */
 double qlv_force(double z_ref, double y_ref, double lambda, double sigma);
+
+/* The law holds together: every Ogden term increasing and their sum
+ * positive (a stable elastic response, eq. 13), sum c_i <= 1 (eq. 14).
+ * 0, or -1 with a message naming the terms, their values and the allowed
+ * range. */
+int qlv_law_check(const OgdenParams *o, const PronyParams *p, char *msg, size_t msg_len);
 
 #endif

@@ -36,23 +36,6 @@ static int check_law(const FilmLaw *law, char *msg, size_t msg_len)
         snprintf(msg, msg_len, "Prony terms = %d is out of range: allowed range is [0, %d]", p->n, PRONY_MAX_TERMS);
         return -1;
     }
-    double stable = 0.0;
-    for (int k = 0; k < o->n; ++k) {
-        const double ma = o->mu[k] * o->alpha[k];
-        if (!(isfinite(o->mu[k]) && isfinite(o->alpha[k]) && ma >= 0.0)) {
-            snprintf(msg, msg_len,
-                     "ogden.mu%d * ogden.alpha%d = %s is out of range: allowed range is [0, inf), each term "
-                     "increasing for a stable elastic response (eq. 13)", k + 1, k + 1, TXT_NUM(ma));
-            return -1;
-        }
-        stable += ma;
-    }
-    if (!(stable > 0.0)) {
-        snprintf(msg, msg_len, "sum of ogden.mu_k * ogden.alpha_k = %s is out of range: allowed range is (0, inf)",
-                 TXT_NUM(stable));
-        return -1;
-    }
-    double c_sum = 0.0;
     for (int i = 0; i < p->n; ++i) {
         if (!(p->c[i] >= 0.0 && p->c[i] <= 1.0)) {
             snprintf(msg, msg_len, "prony.c%d = %s is out of range: allowed range is [0, 1]", i + 1, TXT_NUM(p->c[i]));
@@ -61,14 +44,8 @@ static int check_law(const FilmLaw *law, char *msg, size_t msg_len)
         char name[24];
         snprintf(name, sizeof name, "prony.nu%d", i + 1);
         if (check_positive(name, p->nu[i], "1/s", msg, msg_len) != 0) return -1;
-        c_sum += p->c[i];
     }
-    if (c_sum > 1.0) {
-        snprintf(msg, msg_len, "sum of prony.c_i = %s is out of range: allowed range is [0, 1], so that c0 >= 0 (eq. 14)",
-                 TXT_NUM(c_sum));
-        return -1;
-    }
-    return 0;
+    return qlv_law_check(o, p, msg, msg_len);
 }
 
 int specimen_check(const SpecimenGeometry *g, const FilmLaw *law, char *msg, size_t msg_len)

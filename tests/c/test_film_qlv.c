@@ -68,6 +68,22 @@ static void the_force_is_eq23(void)
     CHECK_CLOSE(qlv_force(5e-4, 0.0333, 4.0, 2e5), 5e-4 * 0.0333 * 2e5 / 4.0, 1e-15, 0.0);
 }
 
+/* The law holds together (eq. 13 stable, eq. 14 c0 >= 0), or the message
+ * names the term, its value and the allowed range: the one check of the
+ * actuator (dea_domain.c) and of the lab specimen (film_specimen.c). */
+static void the_law_check_names_the_term_and_the_allowed_range(void)
+{
+    char msg[256] = "";
+    CHECK(qlv_law_check(&OG, &PR, msg, sizeof msg) == 0);
+    const OgdenParams unstable = {3, {103800.0, 4.27, -2.0}, {1.788, 6.696, 3.0}};
+    CHECK(qlv_law_check(&unstable, &PR, msg, sizeof msg) != 0 &&
+          strstr(msg, "ogden.mu3 * ogden.alpha3 = -6 is out of range: allowed range is [0, inf)"));
+    const PronyParams over = {3, {0.5, 0.4, 0.2}, {1.0, 0.1, 0.01}};
+    CHECK(qlv_law_check(&OG, &over, msg, sizeof msg) != 0 &&
+          strstr(msg, "prony.c1 + prony.c2 + prony.c3 = 1.1 (c1 = 0.5, c2 = 0.4, c3 = 0.2)") &&
+          strstr(msg, "allowed range is [0, 1]"));
+}
+
 int main(int argc, char **argv)
 {
     static const TestCase CASES[] = {
@@ -76,6 +92,7 @@ int main(int argc, char **argv)
         CASE(a_relaxed_film_rests_at_c0_sigma_e),
         CASE(a_step_relaxes_as_the_prony_function),
         CASE(the_force_is_eq23),
+        CASE(the_law_check_names_the_term_and_the_allowed_range),
     };
     return run_cases("film_qlv", CASES, N_CASES(CASES), argc, argv);
 }
