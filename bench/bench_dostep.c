@@ -5,6 +5,7 @@
  * built one; with a step (s), only the default cycle at that communication step (for callgrind);
  *        bench_dostep FMU_BINARY.so GUID jump V h     (a voltage jump to V and back, for callgrind)
  *        bench_dostep FMU_BINARY.so GUID wall h R     (each doStep's wall time, the minimum of R runs)
+ *        bench_dostep FMU_BINARY.so GUID calls h R    (set, doStep and get of every output per step)
  * Prints, for communication steps of 1 ms and 10 ms, the median ns per
  * doStep (inputs set before each), and CVODE's steps, RHS and Jacobian
  * evaluations and restarts per doStep. */
@@ -226,6 +227,36 @@ static int run_wall(const Api *f, fmi2Component c, const Cycle *cyc, double h, i
     return 0;
 }
 
+/* The FMU's own cost of what the harness asks of it at every step: the
+ * four inputs set, fmi2DoStep, and all 22 outputs read (as Actuator.run
+ * does), over the work cycle at step h; the minimum over `repeats` runs of
+ * the ns per step. */
+static int run_calls(const Api *f, fmi2Component c, const Cycle *cyc, double h, int repeats, double tol)
+{
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
+    fmi2ValueReference out_vr[22];
+    for (int i = 0; i < 22; ++i) out_vr[i] = (fmi2ValueReference)(101 + i);
+    const long n = (long)(2.0 * cyc->t_move / h + 0.5);
+    double best = 1e300, out[22];
+    for (int r = 0; r < repeats; ++r) {
+        if (start_run(f, c, tol, cyc->x0)) return 1;
+        const double t0 = now_ns();
+        for (long i = 0; i < n; ++i) {
+            const double t = (double)i * h;
+            double u[4];
+            cycle_state(cyc, t, &u[1], &u[2], &u[3], &u[0]);
+            f->SetReal(c, in_vr, 4, u);
+            if (f->DoStep(c, t, h, fmi2True) > fmi2Warning) return fprintf(stderr, "fmi2DoStep failed at t = %g\n", t), 1;
+            f->GetReal(c, out_vr, 22, out);
+        }
+        const double per_step = (now_ns() - t0) / (double)n;
+        if (per_step < best) best = per_step;
+    }
+    printf("calls %g s steps: %.0f ns per step (set 4 inputs, fmi2DoStep, get 22 outputs; the minimum of %d runs)\n",
+           h, best, repeats);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -233,10 +264,12 @@ int main(int argc, char **argv)
         return 2;
     }
     /* the other modes: `jump V h` and `wall h repeats` */
-    const int jump = argc > 5 && strcmp(argv[3], "jump") == 0, wall = argc > 5 && strcmp(argv[3], "wall") == 0;
-    const int repeats = argc > 3 && !jump && !wall ? atoi(argv[3]) : 5;
-    const double tol = argc > 4 && !jump && !wall ? atof(argv[4]) : 1e-6;
-    const int max_order = argc > 5 && !jump && !wall ? atoi(argv[5]) : 5;
+    const int jump = argc > 5 && strcmp(argv[3], "jump") == 0, wall = argc > 5 && strcmp(argv[3], "wall") == 0,
+              calls = argc > 5 && strcmp(argv[3], "calls") == 0;
+    const int other = jump || wall || calls;
+    const int repeats = argc > 3 && !other ? atoi(argv[3]) : 5;
+    const double tol = argc > 4 && !other ? atof(argv[4]) : 1e-6;
+    const int max_order = argc > 5 && !other ? atoi(argv[5]) : 5;
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) {
         fprintf(stderr, "dlopen: %s\n", dlerror());
@@ -256,9 +289,10 @@ int main(int argc, char **argv)
     Api api = {fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2SetReal,
                fmi2GetReal, fmi2GetInteger, fmi2SetInteger, fmi2DoStep, fmi2Reset};
     const Cycle cyc = make_cycle(0.8e-3);
-    if (jump || wall) {
-        const int rc = jump ? run_jump(&api, c, atof(argv[4]), atof(argv[5]), tol)
-                            : run_wall(&api, c, &cyc, atof(argv[4]), atoi(argv[5]), tol);
+    if (other) {
+        const int rc = jump   ? run_jump(&api, c, atof(argv[4]), atof(argv[5]), tol)
+                       : wall ? run_wall(&api, c, &cyc, atof(argv[4]), atoi(argv[5]), tol)
+                              : run_calls(&api, c, &cyc, atof(argv[4]), atoi(argv[5]), tol);
         fmi2FreeInstance(c);
         dlclose(lib);
         return rc;

@@ -280,9 +280,10 @@ def c_ns_per_step(text: str) -> dict[float, float]:
     return found
 
 
-def actuator_run(dt: float, repeats: int, fmi: int) -> tuple[float, int]:
+def actuator_run(dt: float, repeats: int, fmi: int) -> tuple[float, int, float]:
     """Microseconds per step of Actuator.run on the default work cycle
-    (tolerance 1e-6, every output read), median of the runs."""
+    (tolerance 1e-6, every output read): the median and the minimum of the
+    runs, and the steps."""
     motion, volts, _ = work_cycle_profiles()
     times = []
     with Actuator(tolerance=1e-6, fmi=fmi) as act:
@@ -292,7 +293,30 @@ def actuator_run(dt: float, repeats: int, fmi: int) -> tuple[float, int]:
             res = act.run(motion, volts, dt=dt)
             times.append(time.perf_counter() - t0)
             n = len(res) - 1
-    return 1e6 * statistics.median(times) / n, n
+    return 1e6 * statistics.median(times) / n, n, 1e6 * min(times) / n
+
+
+def fmu_calls_ns(steps: tuple[float, ...] = (1e-3, 1e-2), runs: int = 5) -> dict[float, float]:
+    """The FMU's own cost of what Actuator.run asks of it per step (the
+    four inputs set, fmi2DoStep, all 22 outputs read), from C: ns per step,
+    the minimum of `runs` runs (the C driver's calls mode)."""
+    import re
+
+    exe = data_dir() / "bench_dostep"
+    if not exe.exists():
+        return {}
+
+    def run(so: str, guid: str) -> dict[float, float]:
+        found = {}
+        for h in steps:
+            out = subprocess.run([str(exe), so, guid, "calls", repr(h), str(runs)], capture_output=True, text=True,
+                                 timeout=1800).stdout
+            m = re.search(r"calls \S+ s steps: (\d+) ns", out)
+            if m:
+                found[h] = float(m.group(1))
+        return found
+
+    return _position_binary(run)
 
 
 class python_step_loop:
@@ -493,13 +517,17 @@ def main(args: argparse.Namespace) -> int:
     print("\n".join(load_step_report()))
     print("\n== wall time of each doStep, the minimum of five runs per step (C driver)")
     print("\n".join(wall_report()))
-    print("\n== through Python: Actuator.run on the default work cycle, tolerance 1e-6, every output (median of runs)")
+    print("\n== through Python: Actuator.run on the default work cycle, tolerance 1e-6, every output")
+    calls = fmu_calls_ns()
+    for dt, ns in calls.items():
+        print(f"  the FMU's own calls per step (set 4 inputs, doStep, get 22 outputs; C, minimum of 5), "
+              f"dt = {dt:g} s: {1e-3 * ns:.2f} us")
     for fmi in (2, 3):
         for dt in (1e-3, 1e-2):
-            us, n = actuator_run(dt, repeats, fmi)
-            own = c_ns.get(dt)
-            over = f", {us - 1e-3 * own:5.2f} us over the FMU's own {1e-3 * own:.2f}" if own else ""
-            print(f"  FMI {fmi}, dt = {dt:g} s: {us:6.2f} us/step{over} ({n} steps)")
+            us, n, best = actuator_run(dt, max(repeats, 5), fmi)
+            own = calls.get(dt)
+            over = f"; {best - 1e-3 * own:5.2f} us over the FMU's own calls" if own else ""
+            print(f"  FMI {fmi}, dt = {dt:g} s: minimum {best:6.2f} us/step, median {us:6.2f}{over} ({n} steps)")
     for dt in (1e-3, 1e-2):
         us, n = fmpy_simulate(dt, max(1, repeats // 2))
         print(f"  fmpy.simulate_fmu (for comparison), dt = {dt:g} s: {us:8.2f} us/step ({n} steps)")
