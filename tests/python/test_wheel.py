@@ -40,6 +40,8 @@ def test_the_wheel_carries_every_fmu_and_the_defaults():
                 assert packed in names, packed
                 assert z.read(packed) == built.read_bytes(), f"{packed} is not the FMU the build made"
         assert "deasim/data/parameters.json" in names and "deasim/data/bench_dostep" in names
+        # the one list of models, which deasim.runtime.resources.shipped_models reads
+        assert z.read("deasim/data/models.txt") == (REPO / "fmu_src" / "models.txt").read_bytes()
         assert {f"deasim/data/reference/{n}.csv" for n in ("work-cycle", "ramp-hold", "thrust")} <= names
         meta = z.read(next(n for n in names if n.endswith("dist-info/METADATA"))).decode()
     requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
