@@ -45,6 +45,10 @@ typedef struct StepContext {
     ModelTrajectory traj;
     ModelReference ref; /* what the solver's state refers to */
     int watch_early;    /* the early-return roots are watched (FMI 3, earlyReturnAllowed) */
+    /* Co-Simulation: traj is known to lie in the model's domain from its
+     * first step's start up to here (model_check_interval, cs_step.c), so
+     * that a step that continues it inside that span checks nothing again */
+    double checked_until;
 } StepContext;
 
 /* The binding's table of every variable, sorted by value reference. */

@@ -56,9 +56,11 @@ static double lookahead_horizon(Instance *c, const ModelTrajectory *tr, double c
 {
     if (solver_time(c->solver) >= clock_end) return clock_end; /* no internal step needed */
     const double horizon = clock_end + fmax(clock_end - clock_start, 10.0 * solver_next_step(c->solver));
+    if (!(horizon > clock_end)) return clock_end;
+    if (horizon <= c->ctx->checked_until) return horizon; /* this trajectory, checked that far */
     char msg[8];
-    if (!(horizon > clock_end) || model_check_interval(&c->model, tr, clock_end, horizon, msg, sizeof msg) != 0)
-        return clock_end;
+    if (model_check_interval(&c->model, tr, clock_end, horizon, msg, sizeof msg) != 0) return clock_end;
+    c->ctx->checked_until = horizon;
     return horizon;
 }
 
@@ -198,11 +200,16 @@ static InstStatus start_trajectory(Instance *c, const char *fn, double clock_sta
     DynState *s = &c->s;
     const int continuous = !s->restart_pending && continue_last_step(s, clock_start);
     *tr = continuous ? s->traj : (ModelTrajectory){clock_start, s->inputs};
-    if (model_check_interval(&c->model, tr, clock_start, clock_end, c->msg, sizeof c->msg) != 0) {
+    /* the step inside the domain: known already where it continues the last
+     * trajectory within the span checked for it (every change of the model
+     * or the state starts a new trajectory: restart_pending) */
+    const int known = continuous && clock_end <= c->ctx->checked_until;
+    if (!known && model_check_interval(&c->model, tr, clock_start, clock_end, c->msg, sizeof c->msg) != 0) {
         LOG_DISCARD(c, "%s at t = %s s refused: %s", fn, TXT_NUM(s->time), c->msg);
         return step_refused(c, 0);
     }
     c->ctx->traj = *tr;
+    c->ctx->checked_until = continuous ? fmax(c->ctx->checked_until, clock_end) : clock_end;
     if (continuous) return INST_OK;
     /* the physical state is continuous across a jump of the inputs:
      * re-express it for the new start, and let the model see whether the

@@ -168,6 +168,7 @@ Instance *inst_new(InstKind kind, const char *name, const char *token, InstLogge
     set_defaults(&c->s, kind);
     ctx->model = &c->model;
     ctx->watch_early = c->early_return_allowed;
+    ctx->checked_until = -INFINITY; /* no trajectory checked yet */
     c->ctx = ctx;
     if (kind == KIND_CO_SIMULATION) {
         c->solver = new_solver(c, MODEL_NSOLVED, MODEL_NSTATES - MODEL_NSOLVED);
