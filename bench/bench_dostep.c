@@ -107,6 +107,21 @@ typedef struct {
     fmi2ResetTYPE *Reset;
 } Api;
 
+/* A run from rest at x0 with 0 V: reset, the tolerance and the highest BDF
+ * order, initialised; 0, or 1 if the FMU refused. */
+static int start_run(const Api *f, fmi2Component c, double tol, int max_order, double x0)
+{
+    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
+    const fmi2ValueReference order_vr = 302; /* solver.max_order */
+    f->Reset(c);
+    f->SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
+    f->SetInteger(c, &order_vr, 1, &max_order);
+    f->EnterInit(c);
+    const double init[4] = {0.0, x0, 0.0, 0.0};
+    f->SetReal(c, in_vr, 4, init);
+    return f->ExitInit(c) > fmi2Warning;
+}
+
 /* Runs the cycle `repeats` times at step h; prints the median cost per
  * doStep (or, with total, of the whole cycle) and the solver's counters. */
 static int run_cycle(const Api *f, fmi2Component c, const Cycle *cyc, double h, int repeats, double tol,
@@ -115,20 +130,13 @@ static int run_cycle(const Api *f, fmi2Component c, const Cycle *cyc, double h, 
     const fmi2ValueReference in_vr[4] = {1, 2, 3, 4}; /* V_B, x, v, a */
     const fmi2ValueReference out_vr[1] = {101};       /* F_a */
     const fmi2ValueReference stat_vr[4] = {131, 132, 133, 134};
-    const fmi2ValueReference order_vr = 302; /* solver.max_order */
     const double t_end = 2.0 * cyc->t_move;
     const long n = (long)(t_end / h + 0.5);
     double *ns = malloc(sizeof(double) * (size_t)repeats);
     int stats[4] = {0};
     double fa = 0.0;
     for (int r = 0; r < repeats; ++r) {
-        f->Reset(c);
-        f->SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
-        f->SetInteger(c, &order_vr, 1, &max_order);
-        f->EnterInit(c);
-        const double init[4] = {0.0, cyc->x0, 0.0, 0.0};
-        f->SetReal(c, in_vr, 4, init);
-        f->ExitInit(c);
+        start_run(f, c, tol, max_order, cyc->x0);
         const double t0 = now_ns();
         for (long i = 0; i < n; ++i) {
             const double t = (double)i * h;
@@ -159,16 +167,6 @@ static int run_cycle(const Api *f, fmi2Component c, const Cycle *cyc, double h, 
     return 0;
 }
 
-static int start_run(const Api *f, fmi2Component c, double tol, double x0)
-{
-    const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
-    f->Reset(c);
-    f->SetupExperiment(c, fmi2True, tol, 0.0, fmi2False, 0.0);
-    f->EnterInit(c);
-    const double init[4] = {0.0, x0, 0.0, 0.0};
-    f->SetReal(c, in_vr, 4, init);
-    return f->ExitInit(c) > fmi2Warning;
-}
 
 /* A voltage jump at rest: x held at 14 mm, 0 V until 0.1 s, V from 0.1 s
  * to 1.1 s, 0 V again to 2.1 s, in steps of h; one dump per doStep under
@@ -176,7 +174,7 @@ static int start_run(const Api *f, fmi2Component c, double tol, double x0)
 static int run_jump(const Api *f, fmi2Component c, double V, double h, double tol)
 {
     const fmi2ValueReference in_vr[4] = {1, 2, 3, 4};
-    if (start_run(f, c, tol, 0.014)) return 1;
+    if (start_run(f, c, tol, 5, 0.014)) return 1;
     const long n = (long)(2.1 / h + 0.5);
     for (long i = 0; i < n; ++i) {
         const double t = (double)i * h;
@@ -200,7 +198,7 @@ static int run_wall(const Api *f, fmi2Component c, const Cycle *cyc, double h, i
     if (!best || !sorted) return free(best), free(sorted), 1;
     for (long i = 0; i < n; ++i) best[i] = 1e300;
     for (int r = 0; r < repeats; ++r) {
-        if (start_run(f, c, tol, cyc->x0)) return free(best), free(sorted), 1;
+        if (start_run(f, c, tol, 5, cyc->x0)) return free(best), free(sorted), 1;
         for (long i = 0; i < n; ++i) {
             const double t = (double)i * h;
             double u[4];
@@ -239,7 +237,7 @@ static int run_calls(const Api *f, fmi2Component c, const Cycle *cyc, double h, 
     const long n = (long)(2.0 * cyc->t_move / h + 0.5);
     double best = 1e300, out[22];
     for (int r = 0; r < repeats; ++r) {
-        if (start_run(f, c, tol, cyc->x0)) return 1;
+        if (start_run(f, c, tol, 5, cyc->x0)) return 1;
         const double t0 = now_ns();
         for (long i = 0; i < n; ++i) {
             const double t = (double)i * h;

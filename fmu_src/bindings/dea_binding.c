@@ -135,10 +135,9 @@ void model_jacobian_solved(const Model *m, const ModelTrajectory *tr, double t, 
     (void)ref;
     const DeaTrajectory d = trajectory(tr);
     const DeaPoint p = dea_point_on(&d, t);
-    int n, n_quad;
-    dea_solved_states(m, &n, &n_quad);
-    double full_y[DEA_NSTATES] = {0.0}, full[DEA_NSTATES][DEA_NSTATES];
-    memcpy(full_y, y, sizeof(double) * (size_t)n);
+    double full_y[DEA_NSTATES], full[DEA_NSTATES][DEA_NSTATES];
+    int n_quad;
+    const int n = model_whole_state(m, y, full_y, &n_quad);
     dea_state_partials(m, &p, full_y, full);
     /* the solved block: with the seed's film the deficit and the two
      * histories, which do not couple */
@@ -161,11 +160,10 @@ void model_roots(const Model *m, const ModelTrajectory *tr, double t, const Mode
     (void)ref;
     const DeaTrajectory d = trajectory(tr);
     const DeaPoint p = dea_point_on(&d, t);
-    double yy[DEA_NSTATES] = {0};
-    int n_solved, n_quad;
-    dea_solved_states(m, &n_solved, &n_quad);
-    for (int i = 0; i < n_solved; ++i) yy[i] = y[i];
-    dea_roots(m, &p, yy, g);
+    double whole[DEA_NSTATES];
+    int n_quad;
+    model_whole_state(m, y, whole, &n_quad);
+    dea_roots(m, &p, whole, g);
 }
 
 int model_event(const Model *m, const ModelTrajectory *tr, double t, double rtol, double *y, ModelReference *ref)

@@ -165,9 +165,9 @@ void load_rates_partials(const LoadModel *m, const LoadInputs *in, const LoadRef
     memset(J, 0, sizeof(double) * LOAD_NSTATES * LOAD_NSTATES);
     memset(Jin, 0, sizeof(double) * LOAD_NSTATES * LOAD_NINPUTS);
     LoadEval e;
-    load_evaluate(m, in, ref, y, &e);
     double yd[DEA_NSTATES];
     film_view(y, yd);
+    evaluate_film(m, in, ref, y, yd, &e);
     double Jd[DEA_NSTATES][DEA_NSTATES], Jind[DEA_NSTATES][DEA_NINPUTS];
     dea_rates_partials(&m->film, &e.point, yd, Jd, Jind);
     DeaOutputPartials dd;
@@ -232,9 +232,9 @@ void load_outputs_partials(const LoadModel *m, const LoadInputs *in, const LoadR
 {
     memset(d, 0, sizeof *d);
     LoadEval e;
-    load_evaluate(m, in, ref, y, &e);
     double yd[DEA_NSTATES];
     film_view(y, yd);
+    evaluate_film(m, in, ref, y, yd, &e);
     DeaOutputPartials dd;
     dea_outputs_partials(&m->film, &e.point, yd, &dd);
     ForcePartials F, da, dstop;
