@@ -61,13 +61,13 @@ def described_sources(unzipped: Path, v: int) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def object_cache(tmp_path_factory) -> dict[str, Path]:
+def object_cache(tmp_path_factory) -> Path:
     """Objects by the hash of their source file: every FMU carries the same
     CVODE subset, compiled once."""
-    return {"dir": tmp_path_factory.mktemp("objects")}  # type: ignore[dict-item]
+    return tmp_path_factory.mktemp("objects")
 
 
-def compile_from_description(fmu: Path, v: int, into: Path, cache: dict) -> tuple[Path, str]:
+def compile_from_description(fmu: Path, v: int, into: Path, cache: Path) -> tuple[Path, str]:
     """The FMU's binary from its sources and build description alone; the
     instantiation token."""
     with zipfile.ZipFile(fmu) as z:
@@ -79,7 +79,7 @@ def compile_from_description(fmu: Path, v: int, into: Path, cache: dict) -> tupl
         source = into / "sources" / name
         digest = hashlib.sha256(source.read_bytes()).hexdigest()[:16]
         shared = name.startswith("sundials_src/")  # the same in every FMU: compiled once
-        obj = (cache["dir"] if shared else into) / f"{Path(name).stem}-{digest}.o"
+        obj = (cache if shared else into) / f"{Path(name).stem}-{digest}.o"
         if not obj.exists():
             subprocess.run(["cc", *FLAGS, "-I", str(into / "sources"), "-I", fmi_headers(), "-c", str(source),
                             "-o", str(obj)], check=True, capture_output=True, text=True)
@@ -91,9 +91,9 @@ def compile_from_description(fmu: Path, v: int, into: Path, cache: dict) -> tupl
     return binary, md.guid
 
 
-def shipped_binary(fmu: Path, v: int, into: Path) -> Path:
-    platform = "linux64" if v == 2 else "x86_64-linux"
-    return into / "binaries" / platform / f"{fmu.name.split('-fmi3')[0].removesuffix('.fmu')}.so"
+def shipped_binary(model: str, v: int, into: Path) -> Path:
+    """The shipped Linux binary of the FMU unzipped into `into`."""
+    return into / "binaries" / ("linux64" if v == 2 else "x86_64-linux") / f"{model}.so"
 
 
 @pytest.mark.parametrize("v", [2, 3])
@@ -104,7 +104,7 @@ def test_compiled_from_its_build_description_the_fmu_runs_bit_for_bit_as_shipped
     extra = OTHER_OUTPUTS.get(model)
     args = ["any", *extra] if extra else []
     runs = [subprocess.run([str(RUN_CYCLE), str(v), str(binary), token, *args], capture_output=True, text=True,
-                           timeout=600) for binary in (rebuilt, shipped_binary(fmu, v, tmp_path))]
+                           timeout=600) for binary in (rebuilt, shipped_binary(model, v, tmp_path))]
     for r in runs:
         assert r.returncode == 0, r.stderr
     assert runs[0].stdout.startswith("digest ") and runs[0].stdout == runs[1].stdout, (runs[0].stdout, runs[1].stdout)
