@@ -18,7 +18,7 @@ from pathlib import Path
 from fmpy import simulate_fmu
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
-from test_model_exchange_global_error import ALL, RTOLS, errors_of_range  # noqa: E402
+from test_model_exchange_global_error import ALL, RTOLS, errors_of_range, right_limits  # noqa: E402
 from test_model_exchange_in_fmpy import last_per_time, step_events, table  # noqa: E402
 
 OUTPUTS = ("q", "F_f", "F_ve", "E_B", "E_RE", "E_RL", "W_em")
@@ -33,9 +33,9 @@ def main() -> None:
         end = max(motion.end_time, max(volts.breakpoints(), default=0.0))
         kw = dict(start_time=0.0, stop_time=end, output_interval=1e-3, input=table(motion, volts, 0.0, end, rows),
                   start_values=params, logger=lambda *a: None, output=list(OUTPUTS))
-        ref = simulate_fmu(fmu, fmi_type="CoSimulation", relative_tolerance=1e-11, **kw)
+        ref = right_limits(fmu, kw["input"], 1e-11, params, OUTPUTS)
         for rtol in RTOLS:
-            cs = simulate_fmu(fmu, fmi_type="CoSimulation", relative_tolerance=rtol, **kw)
+            cs = right_limits(fmu, kw["input"], rtol, params, OUTPUTS)
             raw = simulate_fmu(fmu, fmi_type="ModelExchange", relative_tolerance=rtol, **kw)
             me = last_per_time(raw)
             unit = max(rtol, 1e-8)
