@@ -1,10 +1,11 @@
 /* The CVODE driver (solver.h): BDF with Newton iterations, a dense direct
  * linear solver and the problem's analytic Jacobian.  CVODE carries the
  * solved states; the quadratures, which do not feed back, are integrated
- * alongside by the driver: after every internal CVODE step, Gauss-Legendre
- * quadrature of their rates over that step on CVODE's own interpolating
- * polynomial (CVodeGetDky).  That keeps them as accurate as the states
- * while the implicit solve stays as small as the solved block. */
+ * alongside by the driver: over every internal CVODE step, their rates on
+ * CVODE's own interpolating polynomial (CVodeGetDky) interpolated at 8
+ * Chebyshev points and integrated exactly, so that each communication point
+ * inside the step costs a few sums.  That keeps them as accurate as the
+ * states while the implicit solve stays as small as the solved block. */
 #include "solver.h"
 
 #include <float.h>
@@ -34,8 +35,26 @@
 typedef struct {
     double coef[SOLVER_MAX_ORDER + 1][SOLVER_MAX_STATES];
     double t_end, t_lo, t_hi;
+    double fuzz; /* t_lo and t_hi lie this far outside the step */
     int order, valid;
 } Polynomial;
+
+/* The quadratures' rates over CVODE's last internal step as one Chebyshev
+ * interpolant each, integrated once (quad_fit): their antiderivatives as
+ * polynomials in x = (t - mid) / half on the step, G(x) = sum_k P[k] x^k,
+ * so that the quadratures gained over any part of the step are
+ * half (G(x1) - G(x0)).  Fitted at the first request after each internal
+ * step; each communication point inside the step then costs one Horner
+ * evaluation per quadrature, since a piece starts where the last one ended
+ * (G there is kept). */
+#define QUAD_NODES 8
+typedef struct {
+    double P[QUAD_NODES + 1][SOLVER_MAX_STATES];
+    double mid, half;
+    double x_last, G_last[SOLVER_MAX_STATES]; /* G at the end of the last piece */
+    int valid;    /* fitted on the current polynomial */
+    int has_last; /* x_last and G_last hold */
+} QuadFit;
 
 struct Solver {
     SolverProblem problem;
@@ -44,6 +63,7 @@ struct Solver {
     N_Vector y, abstol; /* the solved states */
     N_Vector ydky;      /* scratch for CVODE's derivatives */
     Polynomial poly;    /* over CVODE's last internal step */
+    QuadFit quad_fit;   /* the quadratures' rates over the same step */
     SUNMatrix A;
     SUNLinearSolver LS;
     double t_solver; /* where CVODE's last internal step ended (it may lie past t_out) */
@@ -208,6 +228,7 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
     }
     s->t_solver = s->t_out = s->t_returned = t;
     s->poly.valid = 0;
+    s->quad_fit.valid = 0;
     s->pending_root = -1;
     s->max_steps = lim->max_steps; /* enforced by solver_advance: CVODE takes one step per call there */
     int flag;
@@ -254,13 +275,6 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
     return 0;
 }
 
-/* Gauss-Legendre nodes and weights on [-1, 1], 2 points: exact for degree 3,
- * fourth order in the step, inside the error CVODE allows the states over
- * the same step (the energy balance holds to 1e-8 at tolerance 1e-9). */
-#define GL_POINTS 2
-static const double GL_X[GL_POINTS] = {-0.5773502691896258, 0.5773502691896258};
-static const double GL_W[GL_POINTS] = {1.0, 1.0};
-
 /* CVODE's interpolating polynomial over its last internal step, in
  * Taylor form about the step's end: read once per internal step through
  * CVodeGetDky (its derivatives at tn), then evaluated here by Horner's rule
@@ -287,7 +301,9 @@ static int capture_polynomial(Solver *s)
     const double fuzz = 100.0 * DBL_EPSILON * (fabs((double)tn) + fabs((double)hu));
     p->t_lo = (double)tn - fabs((double)hu) - fuzz;
     p->t_hi = (double)tn + fuzz;
+    p->fuzz = fuzz;
     p->valid = 1;
+    s->quad_fit.valid = 0;
     return 0;
 }
 
@@ -305,18 +321,121 @@ static int interpolate(const Solver *s, double t, double *y)
     return 0;
 }
 
-/* Adds the quadratures gained over [t0, t1], within CVODE's last internal step. */
-static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
+/* Chebyshev points of the first kind on [-1, 1], cos(pi (j + 1/2) / 8):
+ * the interpolant through them is exact for rates of degree 7 in t over
+ * the step, which is smooth on the step's scale (CVODE sized the step so
+ * that the states' polynomial of order <= 5 holds to the tolerance), and
+ * its error for smooth rates is near the best polynomial's. */
+static const double QUAD_X[QUAD_NODES] = {0.9807852804032304,  0.8314696123025452,  0.5555702330196023,
+                                          0.19509032201612833, -0.19509032201612833, -0.5555702330196023,
+                                          -0.8314696123025452, -0.9807852804032304};
+
+/* T_0(x) .. T_QUAD_NODES(x) by the three-term recurrence. */
+static void chebyshev_values(double x, double T[QUAD_NODES + 1])
 {
-    if (s->problem.n_quad == 0) return 0;
-    const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
-    for (int k = 0; k < GL_POINTS; ++k) {
-        const double t = mid + half * GL_X[k];
-        double y[SOLVER_MAX_STATES], r[SOLVER_MAX_STATES];
+    T[0] = 1.0;
+    T[1] = x;
+    for (int k = 1; k < QUAD_NODES; ++k) T[k + 1] = 2.0 * x * T[k] - T[k - 1];
+}
+
+/* The quadratures' rates at the Chebyshev points of CVODE's last internal
+ * step, their interpolants' coefficients a_k = (2 / N) sum_j r_j T_k(x_j)
+ * (the series a_0 / 2 + sum a_k T_k), the antiderivatives' Chebyshev
+ * coefficients B_k = (a_{k-1} - a_{k+1}) / (2k) (from int T_0 = T_1,
+ * int T_1 = T_2 / 4, int T_k = T_{k+1} / (2 (k+1)) - T_{k-1} / (2 (k-1));
+ * the constant cancels in every difference), and those in powers of x
+ * (T_{k+1} = 2 x T_k - T_{k-1}; on [-1, 1] with degree 8 the powers'
+ * coefficients stay within 2^7 of the series'). */
+static int quad_fit(Solver *s)
+{
+    QuadFit *f = &s->quad_fit;
+    const Polynomial *p = &s->poly;
+    const int nq = s->problem.n_quad;
+    f->mid = 0.5 * (p->t_lo + p->t_hi);
+    f->half = 0.5 * (p->t_hi - p->t_lo);
+    double a[QUAD_NODES + 2][SOLVER_MAX_STATES] = {{0.0}};
+    for (int j = 0; j < QUAD_NODES; ++j) {
+        const double t = f->mid + f->half * QUAD_X[j];
+        double y[SOLVER_MAX_STATES], r[SOLVER_MAX_STATES], T[QUAD_NODES + 1];
         if (interpolate(s, t, y) != 0) return -1;
         s->problem.quad_rates(t, y, r, s->problem.user);
-        for (int i = 0; i < s->problem.n_quad; ++i) q[i] += half * GL_W[k] * r[i];
+        chebyshev_values(QUAD_X[j], T);
+        for (int k = 0; k < QUAD_NODES; ++k)
+            for (int i = 0; i < nq; ++i) a[k][i] += T[k] * r[i];
     }
+    /* the powers of x in T_0 .. T_N, row k the coefficients of T_k */
+    double c[QUAD_NODES + 1][QUAD_NODES + 1] = {{0.0}};
+    c[0][0] = 1.0;
+    c[1][1] = 1.0;
+    for (int k = 1; k < QUAD_NODES; ++k)
+        for (int m = 0; m <= k + 1; ++m) c[k + 1][m] = (m > 0 ? 2.0 * c[k][m - 1] : 0.0) - c[k - 1][m];
+    for (int m = 0; m <= QUAD_NODES; ++m)
+        for (int i = 0; i < nq; ++i) f->P[m][i] = 0.0;
+    for (int k = 1; k <= QUAD_NODES; ++k)
+        for (int i = 0; i < nq; ++i) {
+            const double B = (a[k - 1][i] - a[k + 1][i]) * (1.0 / QUAD_NODES) / k; /* (2/N) (a' - a'') / (2k) */
+            for (int m = 0; m <= k; ++m) f->P[m][i] += B * c[k][m];
+        }
+    f->valid = 1;
+    f->has_last = 0;
+    return 0;
+}
+
+/* G(x) of every quadrature (QuadFit), by Horner's rule. */
+static void quad_antiderivative(const QuadFit *f, int nq, double x, double *G)
+{
+    for (int i = 0; i < nq; ++i) {
+        double v = f->P[QUAD_NODES][i];
+        for (int m = QUAD_NODES - 1; m >= 0; --m) v = v * x + f->P[m][i];
+        G[i] = v;
+    }
+}
+
+/* Gauss-Legendre nodes on [-1, 1], 2 points (weights 1): exact for degree
+ * 3, fourth order in the step, inside the error CVODE allows the states
+ * over the same step (the energy balance holds to 1e-8 at tolerance 1e-9). */
+static const double GL_X[2] = {-0.5773502691896258, 0.5773502691896258};
+
+/* Adds the quadratures gained over [t0, t1], within CVODE's last internal
+ * step.  A piece that is the whole step (the steps inside one communication
+ * step: many and short after a restart) takes the two-point Gauss rule, two
+ * rate evaluations; the pieces of a step that spans communication points
+ * share its Chebyshev fit, eight evaluations for all of them. */
+static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
+{
+    const int nq = s->problem.n_quad;
+    if (nq == 0) return 0;
+    const Polynomial *p = &s->poly;
+    if (!p->valid || !(t0 >= p->t_lo && t1 <= p->t_hi)) return -1;
+    const double whole = 2.0 * p->fuzz; /* the step's ends up to rounding */
+    if (!s->quad_fit.valid && t0 <= p->t_lo + whole && t1 >= p->t_hi - whole) {
+        const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
+        for (int k = 0; k < 2; ++k) {
+            const double t = mid + half * GL_X[k];
+            double y[SOLVER_MAX_STATES], r[SOLVER_MAX_STATES];
+            if (interpolate(s, t, y) != 0) return -1;
+            s->problem.quad_rates(t, y, r, s->problem.user);
+            for (int i = 0; i < nq; ++i) q[i] += half * r[i];
+        }
+        return 0;
+    }
+    if (!s->quad_fit.valid && quad_fit(s) != 0) return -1;
+    QuadFit *f = &s->quad_fit;
+    if (!(f->half > 0.0)) return 0; /* a step of no length gains nothing */
+    const double x0 = (t0 - f->mid) / f->half, x1 = (t1 - f->mid) / f->half;
+    double G0[SOLVER_MAX_STATES], G1[SOLVER_MAX_STATES];
+    if (f->has_last && f->x_last == x0) {
+        for (int i = 0; i < nq; ++i) G0[i] = f->G_last[i];
+    } else {
+        quad_antiderivative(f, nq, x0, G0);
+    }
+    quad_antiderivative(f, nq, x1, G1);
+    for (int i = 0; i < nq; ++i) {
+        q[i] += f->half * (G1[i] - G0[i]);
+        f->G_last[i] = G1[i];
+    }
+    f->x_last = x1;
+    f->has_last = 1;
     return 0;
 }
 

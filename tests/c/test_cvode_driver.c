@@ -6,7 +6,10 @@
  * and 10; 0, which CVODE takes as "no limit" for the convergence failures,
  * is outside the instance's range); max_steps bounds the internal steps of
  * one advance.  And the dense solve that Model Exchange's restart estimate
- * uses (SUNDIALS' LU): a system that needs pivoting, and a singular one. */
+ * uses (SUNDIALS' LU): a system that needs pivoting, and a singular one.
+ * The quadratures against their closed forms, both where CVODE's internal
+ * steps span many communication points (one Chebyshev fit per step) and
+ * where each step lands on one (the two-point Gauss rule). */
 #include <math.h>
 #include <string.h>
 
@@ -206,6 +209,56 @@ static void the_dense_solve_pivots_and_refuses_a_singular_system(void)
     }
 }
 
+/* quadratures of y0 = exp(-t): y0, y0^2 and t y0 */
+static void quad_rates(double t, const double *y, double *r, void *user)
+{
+    (void)user;
+    r[0] = y[0];
+    r[1] = y[0] * y[0];
+    r[2] = t * y[0];
+}
+
+static void run_quadratures(double lookahead, double *worst, long *steps, long *points)
+{
+    Problem p = {0, 0, 0};
+    SolverProblem prob = {2, 3, 0, rhs, jacobian, quad_rates, NULL, &p};
+    char msg[256];
+    Solver *s = solver_create(&prob, msg, sizeof msg);
+    CHECK(s != NULL);
+    const double y0[5] = {1.0, 0.0, 0.0, 0.0, 0.0}, scale[5] = {1.0, 1.0, 1.0, 1.0, 1.0};
+    CHECK(solver_restart(s, 0.0, y0, scale, 1e-10, &DEFAULTS, 0, msg, sizeof msg) == 0);
+    double y[5];
+    memcpy(y, y0, sizeof y);
+    *worst = 0.0;
+    *points = 0;
+    for (int k = 1; k <= 5000; ++k) {
+        const double t = 1e-3 * k;
+        double reached;
+        int root;
+        CHECK(solver_advance(s, t, t + lookahead, y, &reached, &root, msg, sizeof msg) == 0);
+        const double e = exp(-t);
+        const double exact[3] = {1.0 - e, 0.5 * (1.0 - e * e), 1.0 - (1.0 + t) * e};
+        for (int i = 0; i < 3; ++i) *worst = fmax(*worst, fabs(y[2 + i] - exact[i]));
+        ++*points;
+    }
+    *steps = solver_stats(s).steps;
+    solver_free(s);
+}
+
+static void the_quadratures_follow_their_closed_forms(void)
+{
+    double spanning, landing;
+    long steps_spanning, steps_landing, points;
+    run_quadratures(1.0, &spanning, &steps_spanning, &points);
+    run_quadratures(0.0, &landing, &steps_landing, &points);
+    /* CVODE's steps spanned many points in the first run, one each in the second */
+    CHECK(steps_spanning * 10 < points);
+    CHECK(steps_landing >= points);
+    /* y0 itself is within about 1e-9 at rtol 1e-10; its integrals as close */
+    CHECK(spanning < 1e-8);
+    CHECK(landing < 1e-8);
+}
+
 int main(int argc, char **argv)
 {
     static const TestCase CASES[] = {
@@ -216,6 +269,7 @@ int main(int argc, char **argv)
         CASE(max_steps_limits_the_internal_steps_of_one_advance),
         CASE(a_step_that_cannot_move_the_time_ends_the_advance),
         CASE(the_dense_solve_pivots_and_refuses_a_singular_system),
+        CASE(the_quadratures_follow_their_closed_forms),
     };
     return run_cases("cvode_driver", CASES, N_CASES(CASES), argc, argv);
 }
