@@ -35,7 +35,6 @@
 typedef struct {
     double coef[SOLVER_MAX_ORDER + 1][SOLVER_MAX_STATES];
     double t_end, t_lo, t_hi;
-    double fuzz; /* t_lo and t_hi lie this far outside the step */
     int order, valid;
 } Polynomial;
 
@@ -301,7 +300,6 @@ static int capture_polynomial(Solver *s)
     const double fuzz = 100.0 * DBL_EPSILON * (fabs((double)tn) + fabs((double)hu));
     p->t_lo = (double)tn - fabs((double)hu) - fuzz;
     p->t_hi = (double)tn + fuzz;
-    p->fuzz = fuzz;
     p->valid = 1;
     s->quad_fit.valid = 0;
     return 0;
@@ -397,18 +395,20 @@ static void quad_antiderivative(const QuadFit *f, int nq, double x, double *G)
 static const double GL_X[2] = {-0.5773502691896258, 0.5773502691896258};
 
 /* Adds the quadratures gained over [t0, t1], within CVODE's last internal
- * step.  A piece that is the whole step (the steps inside one communication
- * step: many and short after a restart) takes the two-point Gauss rule, two
- * rate evaluations; the pieces of a step that spans communication points
- * share its Chebyshev fit, eight evaluations for all of them. */
-static int integrate_quadratures(Solver *s, double t0, double t1, double *q)
+ * step, in an advance of length span.  The pieces of a step that spans
+ * many communication points share its Chebyshev fit, eight rate
+ * evaluations for all of them; a piece takes the two-point Gauss rule, two
+ * evaluations, where no fit is made yet and the rest of the step holds
+ * fewer than eight more advances as long: the whole step (the many short
+ * steps inside one communication step after a restart), its rest, or a
+ * step a few communication steps long (the load FMU's). */
+static int integrate_quadratures(Solver *s, double t0, double t1, double span, double *q)
 {
     const int nq = s->problem.n_quad;
     if (nq == 0) return 0;
     const Polynomial *p = &s->poly;
     if (!p->valid || !(t0 >= p->t_lo && t1 <= p->t_hi)) return -1;
-    const double whole = 2.0 * p->fuzz; /* the step's ends up to rounding */
-    if (!s->quad_fit.valid && t0 <= p->t_lo + whole && t1 >= p->t_hi - whole) {
+    if (!s->quad_fit.valid && !(p->t_hi - t1 > 8.0 * span)) {
         const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
         for (int k = 0; k < 2; ++k) {
             const double t = mid + half * GL_X[k];
@@ -513,6 +513,7 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
     /* the quadratures stand at t_out; the advance ends at t_end, or at a
      * root that CVODE found past an earlier t_end */
     double t_prev = s->t_out, t_stop = t_end;
+    const double span = t_end - s->t_out; /* the length of this advance */
     if (s->pending_root >= 0 && s->t_pending_root <= t_end) {
         t_stop = s->t_pending_root;
         *root = s->pending_root;
@@ -523,7 +524,7 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
         /* the rest of CVODE's last step first, on its polynomial, unless a
          * root returned inside that step leaves CVODE more of it to search */
         if (s->t_returned >= s->t_solver && s->t_solver > t_prev) {
-            if (integrate_quadratures(s, t_prev, s->t_solver, q) != 0) goto interpolation_failed;
+            if (integrate_quadratures(s, t_prev, s->t_solver, span, q) != 0) goto interpolation_failed;
             t_prev = s->t_solver;
         }
         int flag = CVodeSetStopTime(s->cvode, fmax(horizon, t_end));
@@ -540,13 +541,13 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
             if (taken == STEP_LOST_POLYNOMIAL) goto interpolation_failed;
             if (flag == CV_ROOT_RETURN) take_root(s, t_ret, t_end, &t_stop, root);
             const double upto = fmin(t_ret, t_stop);
-            if (upto > t_prev && integrate_quadratures(s, t_prev, upto, q) != 0) goto interpolation_failed;
+            if (upto > t_prev && integrate_quadratures(s, t_prev, upto, span, q) != 0) goto interpolation_failed;
             t_prev = fmax(t_prev, upto);
             landed = flag != CV_ROOT_RETURN && t_ret == t_stop && s->t_solver == t_stop;
         } while (t_prev < t_stop && flag != CV_ROOT_RETURN);
     } else if (t_stop > t_prev) {
         /* CVODE has already stepped past: the quadratures on its polynomial */
-        if (integrate_quadratures(s, t_prev, t_stop, q) != 0) goto interpolation_failed;
+        if (integrate_quadratures(s, t_prev, t_stop, span, q) != 0) goto interpolation_failed;
     }
     if (landed) {
         const double *yv = N_VGetArrayPointer(s->y); /* CVODE's own state there */
