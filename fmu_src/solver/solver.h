@@ -1,8 +1,9 @@
 /* The solver driver behind a small interface: a problem of n_solved
  * states that CVODE solves implicitly (BDF, dense direct linear solver, the
  * problem's analytic Jacobian) and n_quad quadratures whose rates do not
- * feed back, integrated alongside by Gauss-Legendre quadrature over each
- * internal step on CVODE's interpolating polynomial; optionally n_roots root
+ * feed back, integrated alongside over each internal step on CVODE's
+ * interpolating polynomial (a Chebyshev fit where the step spans several
+ * advances, the two-point Gauss rule otherwise); optionally n_roots root
  * functions, so that an advance can stop where one crosses zero.  One
  * SUNContext per driver, so that every instance is independent and nothing
  * is global.  Builds against SUNDIALS 6 and 7. */
