@@ -1,11 +1,13 @@
 /* The CVODE driver (solver.h): BDF with Newton iterations, a dense direct
  * linear solver and the problem's analytic Jacobian.  CVODE carries the
  * solved states; the quadratures, which do not feed back, are integrated
- * alongside by the driver: over every internal CVODE step, their rates on
- * CVODE's own interpolating polynomial (CVodeGetDky) interpolated at 8
- * Chebyshev points and integrated exactly, so that each communication point
- * inside the step costs a few sums.  That keeps them as accurate as the
- * states while the implicit solve stays as small as the solved block. */
+ * alongside by the driver, on CVODE's own interpolating polynomial
+ * (CVodeGetDky) over every internal CVODE step: a step that spans many
+ * communication points has its rates interpolated at 8 Chebyshev points and
+ * integrated exactly, so that each point inside it costs a few sums; a
+ * shorter step takes the two-point Gauss rule on each piece.  That keeps
+ * them as accurate as the states while the implicit solve stays as small as
+ * the solved block. */
 #include "solver.h"
 
 #include <float.h>
