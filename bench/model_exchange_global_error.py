@@ -1,13 +1,15 @@
 """Model Exchange's and Co-Simulation's global error per unit of tolerance,
 side by side, over whole runs at 1 ms in stock fmpy, against Co-Simulation
-at rtol 1e-11: every case of tests/python/test_model_exchange_global_error.py
+at rtol 1e-11 read as Model Exchange reports (after each row's inputs are
+set: right_limits): every case of tests/python/test_model_exchange_global_error.py
 at rtol 1e-4 to 1e-10, sampled tables (or with repeated-time rows: `rows`).
+The Co-Simulation runs at each rtol are read the same way.
 
     .venv/bin/python bench/model_exchange_global_error.py [FMU] [rows]
 
 Prints, per case and rtol, error / (range x max(rtol, 1e-8)) of each output
-for CS / ME (the issue's bar is 10) and the number of ME events.  About
-three minutes on this machine.
+for CS / ME (the issue's bar is 10) and the number of ME events.  About 80 s
+on this machine; docs/model-exchange-accuracy.md gives the table.
 """
 
 from __future__ import annotations
