@@ -131,10 +131,14 @@ int core_compute_outputs_checked(Instance *c, const DynState *s, ModelOutputs *o
     model_inputs_as_set(&at, &s->inputs);
     if (!inputs_checked && model_check_inputs(&c->model, &at, msg, len) != 0) return -1;
     const EvalPoint p = core_evaluation_point(&c->model, s);
-    ModelOutputs o = s->outputs;
-    model_outputs(&c->model, &p.tr, p.t, &s->inputs, &p.ref, p.y, &o);
-    if (outputs_finite(&o, &at, msg, len) != 0) return -1;
-    *out = o;
+    /* out receives the outputs only if they are finite: when it is the
+     * state's own (the outputs kept on failure) they are computed aside */
+    ModelOutputs aside;
+    ModelOutputs *o = out == &s->outputs ? &aside : out;
+    *o = s->outputs;
+    model_outputs(&c->model, &p.tr, p.t, &s->inputs, &p.ref, p.y, o);
+    if (outputs_finite(o, &at, msg, len) != 0) return -1;
+    if (o != out) *out = *o;
     if (c->solver) {
         const SolverStats st = solver_stats(c->solver);
         *counters = (SolverCounters){(int)st.steps, (int)st.rhs_evals, (int)st.jac_evals, (int)st.restarts};
