@@ -71,7 +71,7 @@ def right_limits(fmu: str, tab: np.ndarray, rtol: float, params: dict, outputs: 
     try:
         slave = instantiate_fmu(unzipped, md, fmi_type="CoSimulation")
         refs = {v.name: v.valueReference for v in md.modelVariables}
-        rows = tab[np.r_[tab["time"][1:] != tab["time"][:-1], True]]  # the right value at a repeated time
+        rows = last_per_time(tab)  # the right value at a repeated time
         inputs = [n for n in rows.dtype.names if n != "time"]
         vr_in, vr_out = [refs[n] for n in inputs], [refs[n] for n in outputs]
         t = rows["time"]
