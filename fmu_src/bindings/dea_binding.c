@@ -154,6 +154,19 @@ void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t,
     dea_energy_rates(m, &p, y, rates);
 }
 
+int model_fast_mode(const Model *m, const ModelTrajectory *tr, double t, const double *y, SolverFastMode *mode)
+{
+    const DeaTrajectory d = trajectory(tr);
+    mode->index = ST_U;
+    return dea_deficit_fast_mode(m, &d, t, y[ST_U], &mode->amplitude);
+}
+
+double model_fast_rate(const Model *m, const ModelTrajectory *tr, double t)
+{
+    const DeaTrajectory d = trajectory(tr);
+    return dea_deficit_decay_rate(m, dea_trajectory_position(&d, t));
+}
+
 void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                  double *g)
 {

@@ -146,6 +146,13 @@ void model_quadrature_rates(const Model *m, const ModelTrajectory *tr, double t,
                             const double *y, double *rates);
 void model_roots(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                  double *g);
+/* Co-Simulation, at a restart at t on a trajectory from the state y: a
+ * fast linear mode of a solved state for the solver to split off
+ * (SolverFastMode, solver.h), with the slow part started on its slow
+ * solution; 1 if the model has one there, else 0.  model_fast_rate is its
+ * decay rate at t. */
+int model_fast_mode(const Model *m, const ModelTrajectory *tr, double t, const double *y, SolverFastMode *mode);
+double model_fast_rate(const Model *m, const ModelTrajectory *tr, double t);
 /* The model's event at t (an event root crossed, or an event of Model
  * Exchange): the state and its reference updated as the model requires
  * (an impact, a contact that begins or ends); rtol is the relative

@@ -162,6 +162,19 @@ const char *model_root_name(int i)
 }
 #endif
 
+#ifndef MODEL_HAS_FAST_MODE
+int model_fast_mode(const Model *m, const ModelTrajectory *tr, double t, const double *y, SolverFastMode *mode)
+{
+    (void)m, (void)tr, (void)t, (void)y, (void)mode;
+    return 0; /* no fast mode of its own */
+}
+double model_fast_rate(const Model *m, const ModelTrajectory *tr, double t)
+{
+    (void)m, (void)tr, (void)t;
+    return 0.0;
+}
+#endif
+
 #ifndef MODEL_HAS_EVENT
 int model_event(const Model *m, const ModelTrajectory *tr, double t, double rtol, double *y, ModelReference *ref)
 {

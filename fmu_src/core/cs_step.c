@@ -84,8 +84,10 @@ static InstStatus restart_solver(Instance *c, const char *fn, double t, const do
     const ModelInputs at = model_inputs_at(&c->ctx->traj, t);
     model_scales(&c->model, &at, y, scale);
     c->ctx->ref = *ref;
-    if (solver_restart(c->solver, t, y, scale, solver_tolerance(c->s.rtol), lim, watches_roots(c), c->msg,
-                       sizeof c->msg) != 0) {
+    SolverFastMode fast;
+    const int split = model_fast_mode(&c->model, &c->ctx->traj, t, y, &fast);
+    if (solver_restart(c->solver, t, y, scale, solver_tolerance(c->s.rtol), lim, watches_roots(c),
+                       split ? &fast : NULL, c->msg, sizeof c->msg) != 0) {
         LOG_ERR(c, "%s: %s", fn, c->msg);
         return INST_ERROR;
     }

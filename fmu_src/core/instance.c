@@ -99,6 +99,11 @@ static void cb_quadratures(double t, const double *y, double *rates, void *user)
     const StepContext *k = user;
     model_quadrature_rates(k->model, &k->traj, t, &k->ref, y, rates);
 }
+static double cb_fast_rate(double t, void *user)
+{
+    const StepContext *k = user;
+    return model_fast_rate(k->model, &k->traj, t);
+}
 static void cb_roots(double t, const double *y, double *g, void *user)
 {
     const StepContext *k = user;
@@ -113,7 +118,8 @@ static void cb_roots(double t, const double *y, double *g, void *user)
 
 static Solver *new_solver(Instance *c, int n_solved, int n_quad)
 {
-    const SolverProblem problem = {n_solved, n_quad, MODEL_NROOTS, cb_rhs, cb_jacobian, cb_quadratures, cb_roots, c->ctx};
+    const SolverProblem problem = {n_solved, n_quad,   MODEL_NROOTS, cb_rhs,      cb_jacobian,
+                                   cb_quadratures, cb_roots, c->ctx,       cb_fast_rate};
     return solver_create(&problem, c->msg, sizeof c->msg);
 }
 

@@ -235,6 +235,30 @@ static double deficit_rate(const DeaModel *m, const DeaPoint *p, double C, doubl
     return rate;
 }
 
+double dea_deficit_decay_rate(const DeaModel *m, double x)
+{
+    return -film_charge_rate_dq(&m->circ, film_capacitance(&m->geom, x));
+}
+
+int dea_deficit_fast_mode(const DeaModel *m, const DeaTrajectory *tr, double t, double u, double *amplitude)
+{
+    *amplitude = 0.0;
+    if (m->all_solved) return 0; /* the energies are CVODE's: their rates depend on u */
+    const double x = dea_trajectory_position(tr, t), v = dea_trajectory_velocity(tr, t), a = tr->a0;
+    const double lambda = dea_deficit_decay_rate(m, x);
+    const double window = 60.0 / lambda;
+    if (!(isfinite(lambda) && lambda > 0.0 && (fabs(v) * window + 0.5 * fabs(a) * window * window) <= 1e-2 * x))
+        return 0;
+    const double k = film_divider(&m->circ), V = tr->V_B;
+    const double C = film_capacitance(&m->geom, x), dC = film_capacitance_dx(&m->geom, x);
+    const double d2C = (m->cap_k - 1.0) * dC / x; /* C = c x^k */
+    const double f = -k * V * dC * v, df = -k * V * (d2C * v * v + dC * a);
+    const double dlambda = -lambda * dC * v / C;
+    const double slow = f / lambda - (df / lambda - f * dlambda / (lambda * lambda)) / lambda;
+    *amplitude = u - slow;
+    return isfinite(*amplitude);
+}
+
 /* The energy integrals' rates: V_B i_B from the source, R_E i_B^2 in the
  * electrodes, V_DE^2 / R_L by leakage, -F_em v into mechanical work. */
 static void energy_rates(const DeaModel *m, const DeaPoint *p, double C, double u, double rates[DEA_NQUAD])

@@ -233,6 +233,20 @@ typedef struct {
     DeaOutputs by_state[DEA_NSTATES];
 } DeaOutputPartials;
 void dea_outputs_partials(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], DeaOutputPartials *d);
+/* The charge deficit's fast mode on a Co-Simulation trajectory (eq. 4):
+ * du/dt = -lambda(t) u + f(t), with lambda = (1/R_E + 1/R_L) / C_DE(x(t))
+ * the circuit's decay rate and f = -k V_B dC/dt the drive of the motion,
+ * is linear in u, and nothing else the solver integrates depends on u.
+ * Its slow solution, to second order in 1/lambda over the motion's time
+ * scale, is u_s = f / lambda - (f / lambda)' / lambda.
+ * dea_deficit_fast_mode gives u - u_s at t (the transient the solver may
+ * split off, its amplitude) and returns 1 where the split holds to the
+ * solver's standard: a film whose energies are quadratures (two Prony
+ * terms) and a capacitance that moves by less than 1 % over 60 time
+ * constants of the circuit, so that lambda is smooth on the transient's
+ * scale.  Else 0. */
+double dea_deficit_decay_rate(const DeaModel *m, double x);
+int dea_deficit_fast_mode(const DeaModel *m, const DeaTrajectory *tr, double t, double u, double *amplitude);
 /* Root functions of a point: the film force F_f (losing tension at 0) and
  * |E| - film.E_breakdown (the breakdown field), for an early return. */
 void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES], double g[2]);

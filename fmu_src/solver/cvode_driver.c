@@ -57,6 +57,21 @@ typedef struct {
     int has_last; /* x_last and G_last hold */
 } QuadFit;
 
+/* The fast mode split off at the last restart (SolverFastMode), over
+ * panels laid out in units of its time constant at the restart: phi at
+ * each edge (Simpson's rule on the rate, which moves on the slow time
+ * scale), the rate there, and how many panels the state and the
+ * quadratures need it for (past them it is below their tolerances). */
+#define FAST_PANELS 13
+static const double FAST_EDGES[FAST_PANELS + 1] = {0.0, 1.5, 3.0, 4.5, 6.0, 9.0, 12.0, 16.0,
+                                                    20.0, 26.0, 32.0, 40.0, 50.0, 60.0};
+typedef struct {
+    int on, index;
+    double amplitude;
+    int n_state, n_quad; /* panels in which it counts in the state, in the quadratures */
+    double t_edge[FAST_PANELS + 1], phi_edge[FAST_PANELS + 1], rate_edge[FAST_PANELS + 1];
+} FastMode;
+
 struct Solver {
     SolverProblem problem;
     SUNContext ctx;
@@ -65,6 +80,8 @@ struct Solver {
     N_Vector ydky;      /* scratch for CVODE's derivatives */
     Polynomial poly;    /* over CVODE's last internal step */
     QuadFit quad_fit;   /* the quadratures' rates over the same step */
+    FastMode fast;      /* split off at the last restart */
+    double quad_tol[SOLVER_MAX_STATES]; /* rtol * scale of each quadrature */
     SUNMatrix A;
     SUNLinearSolver LS;
     double t_solver; /* where CVODE's last internal step ended (it may lie past t_out) */
@@ -108,11 +125,19 @@ static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
     return 0;
 }
 
+static double fast_share(const Solver *s, double t);
+
 static int root_functions(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data)
 {
     const Solver *s = user_data;
-    double gv[SOLVER_MAX_ROOTS];
-    s->problem.roots((double)t, N_VGetArrayPointer(y), gv, s->problem.user);
+    double gv[SOLVER_MAX_ROOTS], whole[SOLVER_MAX_STATES];
+    const double *yv = N_VGetArrayPointer(y);
+    if (s->fast.on) { /* the roots are of the whole state */
+        memcpy(whole, yv, sizeof(double) * (size_t)s->problem.n_solved);
+        whole[s->fast.index] += fast_share(s, (double)t);
+        yv = whole;
+    }
+    s->problem.roots((double)t, yv, gv, s->problem.user);
     for (int i = 0; i < s->problem.n_roots; ++i) g[i] = gv[i];
     return 0;
 }
@@ -218,8 +243,95 @@ void solver_shape(const Solver *s, int *n_solved, int *n_quad)
     *n_quad = s->problem.n_quad;
 }
 
+/* phi over [t_a, t] within one panel, from the rate at t_a: Simpson's rule.
+ * The rate moves on the slow time scale (the caller splits only where it
+ * changes by less than a percent over the whole transient), so that its
+ * error, (t - t_a)^5 |rate''''| / 2880, is below 1e-16 of phi. */
+static double fast_phi_over(const Solver *s, double t_a, double rate_a, double t)
+{
+    const double h = t - t_a;
+    const double mid = s->problem.fast_rate(t_a + 0.5 * h, s->problem.user), end = s->problem.fast_rate(t, s->problem.user);
+    return h / 6.0 * (rate_a + 4.0 * mid + end);
+}
+
+/* The fast mode's share of its state at t: amplitude exp(-phi(t)) inside
+ * its panels, 0 past them (below a millionth of the state's absolute
+ * tolerance there). */
+static double fast_share(const Solver *s, double t)
+{
+    const FastMode *f = &s->fast;
+    if (!f->on || !(t >= f->t_edge[0] && t <= f->t_edge[f->n_state])) return 0.0;
+    int j = 0;
+    while (j + 1 < f->n_state && t > f->t_edge[j + 1]) ++j;
+    const double phi = f->phi_edge[j] + fast_phi_over(s, f->t_edge[j], f->rate_edge[j], t);
+    return f->amplitude * exp(-phi);
+}
+
+/* The first of the panels' edges at or past phi = s_needed (all of them
+ * for a larger one, none for s_needed <= 0). */
+static int panels_to(double s_needed)
+{
+    int j = 0;
+    while (j < FAST_PANELS && FAST_EDGES[j] < s_needed) ++j;
+    return j;
+}
+
+/* Splits the fast mode off at a restart at t (SolverFastMode): keeps it
+ * where it is above a millionth of its state's absolute tolerance, lays
+ * out its panels, and finds how far the quadratures need its share.  The
+ * energies' rates are at most quadratic in the state, so that the share's
+ * effect on them, a T + b T^2 with T the share, is bounded by the larger of
+ * its values at T and -T at the start, and decays at least as exp(-phi):
+ * its integral past phi is below that bound times exp(-phi) / rate (1.5
+ * for the rate's slow change).  The quadratures take the share until that
+ * is a thousandth of their tolerance. */
+static void fast_setup(Solver *s, double t, const double *y, const double *abstol, const SolverFastMode *fast)
+{
+    FastMode *f = &s->fast;
+    f->on = 0;
+    if (!fast || !s->problem.fast_rate || fast->index < 0 || fast->index >= s->problem.n_solved) return;
+    const double A = fast->amplitude, rate = s->problem.fast_rate(t, s->problem.user);
+    if (!(isfinite(A) && isfinite(rate) && rate > 0.0)) return;
+    f->n_state = panels_to(log(fabs(A) / (1e-6 * abstol[fast->index])));
+    if (f->n_state == 0) return;
+    f->index = fast->index;
+    f->amplitude = A;
+    f->t_edge[0] = t;
+    f->phi_edge[0] = 0.0;
+    f->rate_edge[0] = rate;
+    for (int j = 1; j <= f->n_state; ++j) {
+        f->t_edge[j] = t + FAST_EDGES[j] / rate;
+        f->phi_edge[j] = f->phi_edge[j - 1] + fast_phi_over(s, f->t_edge[j - 1], f->rate_edge[j - 1], f->t_edge[j]);
+        f->rate_edge[j] = s->problem.fast_rate(f->t_edge[j], s->problem.user);
+    }
+    f->n_quad = 0;
+    const int n = s->problem.n_solved, nq = s->problem.n_quad;
+    if (nq > 0) {
+        double y_slow[SOLVER_MAX_STATES], y_plus[SOLVER_MAX_STATES], y_minus[SOLVER_MAX_STATES];
+        double r_slow[SOLVER_MAX_STATES], r_plus[SOLVER_MAX_STATES], r_minus[SOLVER_MAX_STATES];
+        memcpy(y_slow, y, sizeof(double) * (size_t)n);
+        y_slow[f->index] -= A;
+        memcpy(y_plus, y, sizeof(double) * (size_t)n);
+        memcpy(y_minus, y_slow, sizeof(double) * (size_t)n);
+        y_minus[f->index] -= A;
+        s->problem.quad_rates(t, y_slow, r_slow, s->problem.user);
+        s->problem.quad_rates(t, y_plus, r_plus, s->problem.user);
+        s->problem.quad_rates(t, y_minus, r_minus, s->problem.user);
+        double s_quad = 0.0;
+        for (int i = 0; i < nq; ++i) {
+            const double bound = fmax(fabs(r_plus[i] - r_slow[i]), fabs(r_minus[i] - r_slow[i]));
+            const double tol = 1e-3 * s->quad_tol[i];
+            const double need = bound > 0.0 ? log(1.5 * bound / (rate * tol)) : 0.0;
+            s_quad = fmax(s_quad, isfinite(need) ? need : FAST_EDGES[FAST_PANELS]);
+        }
+        f->n_quad = panels_to(s_quad);
+        if (f->n_quad > f->n_state) f->n_quad = f->n_state;
+    }
+    f->on = 1;
+}
+
 int solver_restart(Solver *s, double t, const double *y, const double *scale, double rtol,
-                   const SolverLimits *lim, int use_roots, char *msg, size_t msg_len)
+                   const SolverLimits *lim, int use_roots, const SolverFastMode *fast, char *msg, size_t msg_len)
 {
     const int n = s->problem.n_solved;
     double *yv = N_VGetArrayPointer(s->y), *av = N_VGetArrayPointer(s->abstol);
@@ -227,6 +339,9 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
         yv[i] = y[i];
         av[i] = rtol * scale[i];
     }
+    for (int i = 0; i < s->problem.n_quad; ++i) s->quad_tol[i] = rtol * scale[n + i];
+    fast_setup(s, t, y, av, fast);
+    if (s->fast.on) yv[s->fast.index] -= s->fast.amplitude; /* CVODE integrates the slow part */
     s->t_solver = s->t_out = s->t_returned = t;
     s->poly.valid = 0;
     s->quad_fit.valid = 0;
@@ -404,10 +519,9 @@ static const double GL_X[2] = {-0.5773502691896258, 0.5773502691896258};
  * fewer than eight more advances as long: the whole step (the many short
  * steps inside one communication step after a restart), its rest, or a
  * step a few communication steps long (the load FMU's). */
-static int integrate_quadratures(Solver *s, double t0, double t1, double span, double *q)
+static int integrate_slow_quadratures(Solver *s, double t0, double t1, double span, double *q)
 {
     const int nq = s->problem.n_quad;
-    if (nq == 0) return 0;
     const Polynomial *p = &s->poly;
     if (!p->valid || !(t0 >= p->t_lo && t1 <= p->t_hi)) return -1;
     if (!s->quad_fit.valid && !(p->t_hi - t1 > 8.0 * span)) {
@@ -438,6 +552,50 @@ static int integrate_quadratures(Solver *s, double t0, double t1, double span, d
     }
     f->x_last = x1;
     f->has_last = 1;
+    return 0;
+}
+
+/* Gauss-Legendre nodes and weights on [-1, 1], 8 points (half of them:
+ * the rule is symmetric), exact for degree 15: on a panel of width W in
+ * units of the transient's time constant, its relative error for
+ * exp(-2 phi) is about 2e-18 W^17, below 3e-15 on the first panels (W =
+ * 1.5) and, weighted by exp(-2 phi) at their start, on the wider ones. */
+static const double GL8_X[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+static const double GL8_W[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+
+/* Adds the fast mode's share of the quadratures over [t0, t1], within
+ * CVODE's last internal step: the rates at the whole state less those at
+ * its slow part, by the 8-point Gauss rule on each panel's part in it. */
+static int integrate_fast_share(Solver *s, double t0, double t1, double *q)
+{
+    const FastMode *f = &s->fast;
+    const int nq = s->problem.n_quad;
+    for (int j = 0; j < f->n_quad && f->t_edge[j] < t1; ++j) {
+        const double a = fmax(t0, f->t_edge[j]), b = fmin(t1, f->t_edge[j + 1]);
+        if (!(b > a)) continue;
+        const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+        for (int k = 0; k < 8; ++k) {
+            const double t = mid + (k < 4 ? -half : half) * GL8_X[k % 4];
+            const double weight = half * GL8_W[k % 4];
+            double y[SOLVER_MAX_STATES], r_slow[SOLVER_MAX_STATES], r_whole[SOLVER_MAX_STATES];
+            if (interpolate(s, t, y) != 0) return -1;
+            s->problem.quad_rates(t, y, r_slow, s->problem.user);
+            const double phi = f->phi_edge[j] + fast_phi_over(s, f->t_edge[j], f->rate_edge[j], t);
+            y[f->index] += f->amplitude * exp(-phi);
+            s->problem.quad_rates(t, y, r_whole, s->problem.user);
+            for (int i = 0; i < nq; ++i) q[i] += weight * (r_whole[i] - r_slow[i]);
+        }
+    }
+    return 0;
+}
+
+/* The quadratures over [t0, t1]: the slow part's rates, and the fast
+ * mode's share where it counts. */
+static int integrate_quadratures(Solver *s, double t0, double t1, double span, double *q)
+{
+    if (s->problem.n_quad == 0) return 0;
+    if (integrate_slow_quadratures(s, t0, t1, span, q) != 0) return -1;
+    if (s->fast.on && s->fast.n_quad > 0 && t0 < s->fast.t_edge[s->fast.n_quad]) return integrate_fast_share(s, t0, t1, q);
     return 0;
 }
 
@@ -557,6 +715,7 @@ int solver_advance(Solver *s, double t_end, double horizon, double *y, double *t
     } else if (interpolate(s, t_stop, y) != 0) {
         goto interpolation_failed;
     }
+    if (s->fast.on) y[s->fast.index] += fast_share(s, t_stop); /* the whole state */
     s->t_out = t_stop;
     *t_reached = t_stop;
     for (int i = 0; i < nq; ++i) y[n + i] = q[i];

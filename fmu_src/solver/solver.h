@@ -26,7 +26,25 @@ typedef struct {
     /* root functions of the solved states */
     void (*roots)(double t, const double *y, double *g, void *user);
     void *user;
+    /* the decay rate lambda(t) > 0 of the problem's fast linear mode
+     * (SolverFastMode), or NULL if it has none */
+    double (*fast_rate)(double t, void *user);
 } SolverProblem;
+
+/* A fast mode split off one solved state at a restart at t0: that state is
+ * y_i = w + amplitude exp(-phi(t)), phi(t) = int_t0^t fast_rate, and CVODE
+ * integrates w alone.  It holds where the problem's rate of y_i is linear
+ * in y_i with the coefficient -fast_rate(t) and no other solved state's
+ * rate depends on y_i: w then obeys the same equation as y_i, and a caller
+ * that starts w where that equation's slow solution lies (w moves on the
+ * slow time scale only) spares CVODE the transient, which the driver adds
+ * in closed form to the state it hands out, to the root functions and, by
+ * a composite Gauss rule over the transient's own time scale, to the
+ * quadratures. */
+typedef struct {
+    int index;        /* the solved state */
+    double amplitude; /* y_i - w at t0 */
+} SolverFastMode;
 
 /* The limits of one advance; every one reaches CVODE (max_steps is the
  * driver's own count of CVODE's one-step calls).  h_max first: no padding,
@@ -55,10 +73,13 @@ void solver_free(Solver *s);
 void solver_shape(const Solver *s, int *n_solved, int *n_quad);
 /* (Re)starts the integration at t from y (solved states, then
  * quadratures): the history is discarded, as it must be at a
- * discontinuity.  Absolute tolerances are rtol * scale per state; with
- * use_roots the root functions are watched until the next restart. */
+ * discontinuity.  Absolute tolerances are rtol * scale per state (the
+ * quadratures' scales bound what the fast mode may leave out of them); with
+ * use_roots the root functions are watched until the next restart.  fast,
+ * if not NULL, splits a fast mode off (SolverFastMode; y stays the whole
+ * state); the driver keeps it only where it is above the tolerance. */
 int solver_restart(Solver *s, double t, const double *y, const double *scale, double rtol,
-                   const SolverLimits *lim, int use_roots, char *msg, size_t msg_len);
+                   const SolverLimits *lim, int use_roots, const SolverFastMode *fast, char *msg, size_t msg_len);
 /* The internal steps the next advances may take, each (the caller's budget
  * of one communication step; solver_restart sets it to lim->max_steps). */
 void solver_set_step_budget(Solver *s, long max_steps);

@@ -46,7 +46,7 @@ static void jacobian(double t, const double *y, double *J, void *user)
 
 static Solver *make(Problem *p)
 {
-    SolverProblem prob = {2, 0, 0, rhs, jacobian, NULL, NULL, p};
+    SolverProblem prob = {2, 0, 0, rhs, jacobian, NULL, NULL, p, NULL};
     char msg[256];
     Solver *s = solver_create(&prob, msg, sizeof msg);
     CHECK(s != NULL);
@@ -57,7 +57,7 @@ static int start(Solver *s, const SolverLimits *lim)
 {
     const double y0[2] = {1.0, 0.0}, scale[2] = {1.0, 1.0};
     char msg[256];
-    return solver_restart(s, 0.0, y0, scale, 1e-8, lim, 0, msg, sizeof msg);
+    return solver_restart(s, 0.0, y0, scale, 1e-8, lim, 0, NULL, msg, sizeof msg);
 }
 
 static const SolverLimits DEFAULTS = {0.0, 100000, 5, 7, 10};
@@ -180,7 +180,7 @@ static void a_step_that_cannot_move_the_time_ends_the_advance(void)
         SolverLimits lim = DEFAULTS;
         lim.h_max = 1e-300; /* the instance refuses it; the driver must still end */
         const double y0[2] = {1.0, 0.0}, scale[2] = {1.0, 1.0};
-        CHECK(solver_restart(s, 1e6, y0, scale, 1e-8, &lim, 0, msg, sizeof msg) == 0);
+        CHECK(solver_restart(s, 1e6, y0, scale, 1e-8, &lim, 0, NULL, msg, sizeof msg) == 0);
         const long calls = p.calls;
         CHECK(solver_advance(s, 1e6 + 1.0, 1e6 + 1.0, y, &t, &root, msg, sizeof msg) != 0);
         CHECK(strstr(msg, "no progress") != NULL);
@@ -221,12 +221,12 @@ static void quad_rates(double t, const double *y, double *r, void *user)
 static void run_quadratures(double lookahead, double *worst, long *steps, long *points)
 {
     Problem p = {0, 0, 0};
-    SolverProblem prob = {2, 3, 0, rhs, jacobian, quad_rates, NULL, &p};
+    SolverProblem prob = {2, 3, 0, rhs, jacobian, quad_rates, NULL, &p, NULL};
     char msg[256];
     Solver *s = solver_create(&prob, msg, sizeof msg);
     CHECK(s != NULL);
     const double y0[5] = {1.0, 0.0, 0.0, 0.0, 0.0}, scale[5] = {1.0, 1.0, 1.0, 1.0, 1.0};
-    CHECK(solver_restart(s, 0.0, y0, scale, 1e-10, &DEFAULTS, 0, msg, sizeof msg) == 0);
+    CHECK(solver_restart(s, 0.0, y0, scale, 1e-10, &DEFAULTS, 0, NULL, msg, sizeof msg) == 0);
     double y[5];
     memcpy(y, y0, sizeof y);
     *worst = 0.0;
@@ -259,6 +259,131 @@ static void the_quadratures_follow_their_closed_forms(void)
     CHECK(landing < 1e-8);
 }
 
+/* A fast linear mode (SolverFastMode): y0' = -lambda(t) y0 + f(t) with
+ * lambda of 1e4 /s, beside a slow state y1' = cos t - 0.1 y1 that does not
+ * depend on it, and the quadratures of y0 and y0^2. */
+typedef struct {
+    int varying; /* lambda = L (1 + 0.2 t) and f = L cos(5 t); else L and L sin(5 t) */
+    double L;
+} FastProblem;
+
+static double fast_lambda(double t, void *user)
+{
+    const FastProblem *p = user;
+    return p->varying ? p->L * (1.0 + 0.2 * t) : p->L;
+}
+
+static int fast_rhs(double t, const double *y, double *ydot, void *user)
+{
+    const FastProblem *p = user;
+    ydot[0] = -fast_lambda(t, user) * y[0] + p->L * (p->varying ? cos(5.0 * t) : sin(5.0 * t));
+    ydot[1] = cos(t) - 0.1 * y[1];
+    return 0;
+}
+
+static void fast_jacobian(double t, const double *y, double *J, void *user)
+{
+    (void)y;
+    J[0] = -fast_lambda(t, user), J[1] = 0.0, J[2] = 0.0, J[3] = -0.1;
+}
+
+static void fast_quad_rates(double t, const double *y, double *r, void *user)
+{
+    (void)t, (void)user;
+    r[0] = y[0];
+    r[1] = y[0] * y[0];
+}
+
+static void fast_roots(double t, const double *y, double *g, void *user)
+{
+    (void)t, (void)user;
+    g[0] = y[0] - 0.5;
+}
+
+/* Runs the problem from y0 = start to t_end in 1 ms advances, the fast
+ * mode split off with the slow part started at w0 (split) or not; y at
+ * t_end (y0, y1, the two quadratures), CVODE's steps, and where the root
+ * of y0 - 0.5 stopped an advance first (-1 if none did). */
+static void run_fast(const FastProblem *p, double start, int split, double w0, double rtol, double t_end, double y[4],
+                     long *steps, double *t_root)
+{
+    SolverProblem prob = {2, 2, 1, fast_rhs, fast_jacobian, fast_quad_rates, fast_roots, (void *)p, fast_lambda};
+    char msg[256];
+    Solver *s = solver_create(&prob, msg, sizeof msg);
+    CHECK(s != NULL);
+    const double y0[4] = {start, 0.0, 0.0, 0.0}, scale[4] = {1.0, 1.0, 1.0, 1.0};
+    const SolverFastMode fast = {0, start - w0};
+    CHECK(solver_restart(s, 0.0, y0, scale, rtol, &DEFAULTS, 1, split ? &fast : NULL, msg, sizeof msg) == 0);
+    memcpy(y, y0, sizeof y0);
+    *t_root = -1.0;
+    for (int k = 1; k <= (int)lround(t_end / 1e-3); ++k) {
+        const double t = 1e-3 * k;
+        double reached = 0.0;
+        int root = -1;
+        do {
+            CHECK(solver_advance(s, t, t + 1.0, y, &reached, &root, msg, sizeof msg) == 0);
+            if (root == 0 && *t_root < 0.0) *t_root = reached;
+        } while (reached < t);
+    }
+    *steps = solver_stats(s).steps;
+    solver_free(s);
+}
+
+static void a_split_fast_mode_follows_its_closed_form(void)
+{
+    /* constant lambda: y0 = C exp(-L t) + a sin(w t) + b cos(w t) */
+    const FastProblem p = {0, 1e4};
+    const double L = p.L, w = 5.0, T = 0.05, D = L * L + w * w;
+    const double a = L * L / D, b = -L * w / D, C = 1.0 - b, E = exp(-L * T);
+    const double S = sin(w * T), Co = cos(w * T);
+    const double I_s = (w - E * (L * S + w * Co)) / D, I_c = (L + E * (w * S - L * Co)) / D;
+    const double y0 = C * E + a * S + b * Co;
+    const double int_y = C * (1.0 - E) / L + a * (1.0 - Co) / w + b * S / w;
+    const double int_y2 = C * C * (1.0 - E * E) / (2.0 * L) + 2.0 * C * (a * I_s + b * I_c) +
+                          a * a * (T / 2.0 - sin(2.0 * w * T) / (4.0 * w)) +
+                          b * b * (T / 2.0 + sin(2.0 * w * T) / (4.0 * w)) + a * b * S * S / w;
+    double split[4], whole[4], t_root;
+    long split_steps, whole_steps;
+    run_fast(&p, 1.0, 1, b, 1e-10, T, split, &split_steps, &t_root);
+    run_fast(&p, 1.0, 0, 0.0, 1e-10, T, whole, &whole_steps, &t_root);
+    const double exact[3] = {y0, int_y, int_y2};
+    const double got[2][3] = {{split[0], split[2], split[3]}, {whole[0], whole[2], whole[3]}};
+    for (int r = 0; r < 2; ++r)
+        for (int i = 0; i < 3; ++i) CHECK_CLOSE(got[r][i], exact[i], 1e-9, 1e-13);
+    CHECK_CLOSE(split[1], whole[1], 1e-9, 1e-12); /* the slow state is untouched */
+    /* CVODE follows only the slow part: a fifth of the steps at most */
+    CHECK(split_steps * 5 < whole_steps); /* 37 against 341 */
+}
+
+static void a_split_fast_mode_with_a_moving_rate_matches_the_whole_solve(void)
+{
+    /* lambda = L (1 + 0.2 t): phi moves 1e-3 off L t in the first ms, and
+     * exp(-phi) with it; the reference is CVODE on the whole state at 1e-12 */
+    const FastProblem p = {1, 1e4};
+    double split[4], whole[4], t_root;
+    long split_steps, whole_steps;
+    run_fast(&p, 1.0, 1, 0.5, 1e-10, 0.02, split, &split_steps, &t_root);
+    run_fast(&p, 1.0, 0, 0.0, 1e-12, 0.02, whole, &whole_steps, &t_root);
+    for (int i = 0; i < 4; ++i) CHECK_CLOSE(split[i], whole[i], 1e-9, 1e-13);
+    /* a smaller transient: the slow part started at 0.9, the share 0.1 */
+    run_fast(&p, 1.0, 1, 0.9, 1e-10, 0.02, split, &split_steps, &t_root);
+    for (int i = 0; i < 4; ++i) CHECK_CLOSE(split[i], whole[i], 1e-9, 1e-13);
+}
+
+static void the_roots_see_the_fast_mode(void)
+{
+    /* from y0 = 0 the state rises to its slow solution, about 1, within a
+     * few 1 / L: it crosses 0.5 at phi = ln 2, in the transient the split
+     * carries while CVODE's slow part stays near 1 throughout */
+    const FastProblem p = {1, 1e4};
+    double y[4], t_split, t_whole;
+    long steps;
+    run_fast(&p, 0.0, 1, 1.0, 1e-10, 0.002, y, &steps, &t_split);
+    run_fast(&p, 0.0, 0, 0.0, 1e-12, 0.002, y, &steps, &t_whole);
+    CHECK(t_whole > 0.5 * log(2.0) / p.L && t_whole < 2.0 * log(2.0) / p.L);
+    CHECK_CLOSE(t_split, t_whole, 1e-8, 1e-12);
+}
+
 int main(int argc, char **argv)
 {
     static const TestCase CASES[] = {
@@ -270,6 +395,9 @@ int main(int argc, char **argv)
         CASE(a_step_that_cannot_move_the_time_ends_the_advance),
         CASE(the_dense_solve_pivots_and_refuses_a_singular_system),
         CASE(the_quadratures_follow_their_closed_forms),
+        CASE(a_split_fast_mode_follows_its_closed_form),
+        CASE(a_split_fast_mode_with_a_moving_rate_matches_the_whole_solve),
+        CASE(the_roots_see_the_fast_mode),
     };
     return run_cases("cvode_driver", CASES, N_CASES(CASES), argc, argv);
 }

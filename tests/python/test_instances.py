@@ -57,19 +57,21 @@ def test_state_round_trips_at_random_points_are_bit_for_bit(k_save, n_more, V):
 def test_solver_failure_discards_and_stays_at_the_start_of_the_step():
     f = RawFMU(default_fmu_path())
     try:
-        # 30 internal steps per doStep: far too few for the charging after a
-        # voltage step within 0.5 s, enough for the retries, each of which
-        # starts the solver afresh from a restored state
-        assert f.init(params={"solver.max_steps": 30}, inputs={"x": 0.02}) == OK
+        # 30 internal steps of at most 0.1 ms per doStep: far too few for a
+        # step of 0.5 s, enough for the retries, each of which starts the
+        # solver afresh from a restored state.  (The charging after a voltage
+        # step costs CVODE no steps of its own: the driver carries the RC
+        # transient in closed form, so h_max is what needs the steps.)
+        assert f.init(params={"solver.max_steps": 30, "solver.h_max": 1e-4}, inputs={"x": 0.02}) == OK
         f.set_real({"x": 0.02, "V_B": 0.0})
-        assert f.step(0.0, 0.01) == OK
+        assert f.step(0.0, 0.002) == OK
         before = f.get_real(NAMES)
         blob_before = f.serialize(f.get_state())
-        # a voltage step needs many internal steps to resolve the charging
+        # a voltage step over 0.5 s needs 5,000 of them
         f.set_real({"x": 0.02, "V_B": 4000.0})
-        assert f.step(0.01, 0.5) == DISCARD
+        assert f.step(0.002, 0.5) == DISCARD
         assert any("the solver failed" in m and "retry with a smaller step" in m for m in f.messages(DISCARD))
-        assert f.real_status() == (OK, 0.01)
+        assert f.real_status() == (OK, 0.002)
         assert f.bool_status() == (OK, False)
         # the state is where it was (i_B follows the new V_B input at once, as it should)
         state_names = [n for n in NAMES if n != "i_B"]
@@ -81,7 +83,7 @@ def test_solver_failure_discards_and_stays_at_the_start_of_the_step():
         assert st_ == OK and f.set_state(s0) == OK
         f.free_state(s0)
         f.set_real({"x": 0.02, "V_B": 4000.0})
-        t, h, done = 0.01, 0.5, 0
+        t, h, done = 0.002, 0.5, 0
         while t < 0.51 - 1e-12 and done < 10000:
             step = min(h, 0.51 - t)
             saved = f.get_state()
