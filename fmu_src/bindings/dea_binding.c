@@ -33,8 +33,8 @@ int model_inputs_continue(const ModelTrajectory *tr, double t, const ModelInputs
     const DeaTrajectory p = trajectory(tr);
     const double tau = t - p.t0;
     const double x_now = dea_trajectory_position(&p, t), v_now = dea_trajectory_velocity(&p, t);
-    const double x_mag = fmax(fabs(x_now), fabs(p.x0) + fabs(p.v0 * tau) + fabs(0.5 * p.a0 * tau * tau));
-    const double v_mag = fmax(fabs(v_now), fabs(p.v0) + fabs(p.a0 * tau));
+    const double x_mag = model_larger(fabs(x_now), fabs(p.x0) + fabs(p.v0 * tau) + fabs(0.5 * p.a0 * tau * tau));
+    const double v_mag = model_larger(fabs(v_now), fabs(p.v0) + fabs(p.a0 * tau));
     return fabs(given->x - x_now) <= model_rounding(x_mag) + fabs(v_now) * tick &&
            fabs(given->v - v_now) <= model_rounding(v_mag) + fabs(p.a0) * tick &&
            model_same_up_to_rounding(given->a, p.a0) && model_same_up_to_rounding(given->V_B, p.V_B);

@@ -49,12 +49,16 @@
  * model_inputs_continue uses this rule. */
 #define MODEL_CONTINUATION_ULPS 16.0
 static inline double model_rounding(double magnitude) { return MODEL_CONTINUATION_ULPS * DBL_EPSILON * magnitude; }
+/* The larger of two numbers that are not NaN: fmax without its NaN rule,
+ * which compilers keep as a call to libm (a step's tests of its inputs
+ * take several). */
+static inline double model_larger(double a, double b) { return a > b ? a : b; }
 static inline int model_same_up_to_rounding(double a, double b)
 {
     /* an infinite value is within any multiple of its own rounding of
      * anything: only finite values can be the same up to rounding */
     if (!(isfinite(a) && isfinite(b))) return a == b;
-    return fabs(a - b) <= model_rounding(fmax(fabs(a), fabs(b)));
+    return fabs(a - b) <= model_rounding(model_larger(fabs(a), fabs(b)));
 }
 
 /* The inputs as set at the instant t0 (on the FMU's clock). */
@@ -163,8 +167,8 @@ int model_check_reference(const Model *m, const ModelReference *ref, char *msg, 
 /* Any interface, at the instant t of a trajectory, the state y referring
  * to ref (in Model Exchange: the states the environment set):  the rates of
  * all states, their partials (J: d ydot / d y, Jin: d ydot / d input, the
- * inputs as in the table), the outputs (V_B, if now_inputs is not NULL,
- * as set there), and the outputs' partials. */
+ * inputs as in the table), the outputs (every field of out; V_B, if
+ * now_inputs is not NULL, as set there), and the outputs' partials. */
 void model_rates(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                  double *ydot);
 void model_rates_partials(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,

@@ -145,14 +145,14 @@ static COLD_PATH InstStatus step_refused(Instance *c, int restart)
  * size, its start, the FMU's clock there, solver.h_max, stopTime and the
  * inputs.  INST_OK with the step's ends on the FMU's clock. */
 static InstStatus check_step(Instance *c, const char *fn, double t, double h, double *clock_start, double *clock_end,
-                             InstStepResult *result)
+                             int *continuous, InstStepResult *result)
 {
     DynState *s = &c->s;
     if (!(isfinite(h) && h > 0.0)) {
         LOG_ERR(c, "%s: communicationStepSize = %g is out of range: allowed range is (0, inf)", fn, h);
         return INST_ERROR;
     }
-    if (!(fabs(t - s->time) <= 1e-9 * fmax(1.0, fabs(s->time)))) {
+    if (!(fabs(t - s->time) <= 1e-9 * model_larger(1.0, fabs(s->time)))) {
         LOG_ERR(c, "%s: currentCommunicationPoint = %s s is not the FMU's time %s s (the last communication point)", fn,
                 TXT_NUM(t), TXT_NUM(s->time));
         return INST_ERROR;
@@ -185,7 +185,12 @@ static InstStatus check_step(Instance *c, const char *fn, double t, double h, do
         result->terminate = 1;
         return step_refused(c, 0);
     }
-    if (model_check_inputs(&c->model, &s->inputs, c->msg, sizeof c->msg) != 0) {
+    /* inputs that continue the last trajectory within the span checked for
+     * it are that trajectory's, up to rounding, and the step uses the
+     * trajectory itself: they are checked already */
+    *continuous = !s->restart_pending && continue_last_step(s, *clock_start);
+    const int known = *continuous && *clock_end <= c->ctx->checked_until;
+    if (!known && model_check_inputs(&c->model, &s->inputs, c->msg, sizeof c->msg) != 0) {
         LOG_DISCARD(c, "%s at t = %s s refused: %s", fn, TXT_NUM(s->time), c->msg);
         return step_refused(c, 0);
     }
@@ -196,11 +201,10 @@ static InstStatus check_step(Instance *c, const char *fn, double t, double h, do
  * new one from the step's start, inside the domain to the step's end; on a
  * new one the physical state is re-expressed for it and the solver
  * restarts. */
-static InstStatus start_trajectory(Instance *c, const char *fn, double clock_start, double clock_end,
+static InstStatus start_trajectory(Instance *c, const char *fn, double clock_start, double clock_end, int continuous,
                                    ModelTrajectory *tr)
 {
     DynState *s = &c->s;
-    const int continuous = !s->restart_pending && continue_last_step(s, clock_start);
     *tr = continuous ? s->traj : (ModelTrajectory){clock_start, s->inputs};
     /* the step inside the domain: known already where it continues the last
      * trajectory within the span checked for it (every change of the model
@@ -312,8 +316,12 @@ static InstStatus finish_step(Instance *c, const char *fn, const ModelTrajectory
     s->last_h = e->t_reached - clock_start;
     s->tau_out = e->t_reached - tr->t0;
     s->mode = MODE_STEP_COMPLETE;
+    /* x * 0 is 0 for a finite x and NaN otherwise: one multiply-add per
+     * state decides, the states are searched only for the message */
+    double zero_if_finite = 0.0;
+    for (int i = 0; i < MODEL_NSTATES; ++i) zero_if_finite += e->y[i] * 0.0;
     int bad = -1;
-    for (int i = 0; i < MODEL_NSTATES; ++i)
+    for (int i = 0; i < MODEL_NSTATES && !(zero_if_finite == 0.0); ++i)
         if (!isfinite(e->y[i]) && bad < 0) bad = i;
     ModelOutputs out;
     SolverCounters counters;
@@ -347,10 +355,11 @@ NOT_INLINED InstStatus inst_do_step(Instance *c, const char *fn, double t, doubl
     result->terminate = 0;
     result->last_successful_time = c->s.time;
     double clock_start, clock_end;
+    int continuous;
     ModelTrajectory tr;
     StepEnd end;
-    InstStatus st = check_step(c, fn, t, h, &clock_start, &clock_end, result);
-    if (st == INST_OK) st = start_trajectory(c, fn, clock_start, clock_end, &tr);
+    InstStatus st = check_step(c, fn, t, h, &clock_start, &clock_end, &continuous, result);
+    if (st == INST_OK) st = start_trajectory(c, fn, clock_start, clock_end, continuous, &tr);
     if (st == INST_OK) st = integrate_step(c, fn, &tr, t, h, clock_start, clock_end, &end);
     if (st == INST_OK) st = finish_step(c, fn, &tr, t, h, clock_start, clock_end, &end, result);
     return st;

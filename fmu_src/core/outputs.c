@@ -90,10 +90,10 @@ _Static_assert(sizeof(ModelOutputs) == sizeof(double) * (0 MODEL_VARIABLES(COUNT
  * message. */
 static int outputs_finite(const ModelOutputs *o, const ModelInputs *at, char *msg, size_t len)
 {
-    double values[sizeof(ModelOutputs) / sizeof(double)];
-    memcpy(values, o, sizeof values);
+    const char *fields = (const char *)o; /* doubles only (the assertion above), read in place */
     double zero_if_finite = 0.0;
-    for (size_t i = 0; i < sizeof values / sizeof values[0]; ++i) zero_if_finite += values[i] * 0.0;
+    for (size_t i = 0; i < sizeof(ModelOutputs) / sizeof(double); ++i)
+        zero_if_finite += *(const double *)(fields + i * sizeof(double)) * 0.0;
     if (zero_if_finite == 0.0) return 0;
     for (size_t i = 0; i < core_nvars; ++i) {
         const VarInfo *v = &core_var_table[i];
@@ -135,7 +135,6 @@ int core_compute_outputs_checked(Instance *c, const DynState *s, ModelOutputs *o
      * state's own (the outputs kept on failure) they are computed aside */
     ModelOutputs aside;
     ModelOutputs *o = out == &s->outputs ? &aside : out;
-    *o = s->outputs;
     model_outputs(&c->model, &p.tr, p.t, &s->inputs, &p.ref, p.y, o);
     if (outputs_finite(o, &at, msg, len) != 0) return -1;
     if (o != out) *out = *o;

@@ -539,15 +539,11 @@ static int integrate_slow_quadratures(Solver *s, double t0, double t1, double sp
     QuadFit *f = &s->quad_fit;
     if (!(f->half > 0.0)) return 0; /* a step of no length gains nothing */
     const double x0 = (t0 - f->mid) / f->half, x1 = (t1 - f->mid) / f->half;
-    double G0[SOLVER_MAX_STATES], G1[SOLVER_MAX_STATES];
-    if (f->has_last && f->x_last == x0) {
-        for (int i = 0; i < nq; ++i) G0[i] = f->G_last[i];
-    } else {
-        quad_antiderivative(f, nq, x0, G0);
-    }
+    double G1[SOLVER_MAX_STATES];
+    if (!(f->has_last && f->x_last == x0)) quad_antiderivative(f, nq, x0, f->G_last); /* G at the piece's start */
     quad_antiderivative(f, nq, x1, G1);
     for (int i = 0; i < nq; ++i) {
-        q[i] += f->half * (G1[i] - G0[i]);
+        q[i] += f->half * (G1[i] - f->G_last[i]);
         f->G_last[i] = G1[i];
     }
     f->x_last = x1;
