@@ -229,6 +229,8 @@ bench)
     "$PY" -m deasim bench --fit
     say "== stock fmpy: Model Exchange against Co-Simulation over the ME test's matrix (FMI 2)"
     "$PY" bench/fmpy_model_exchange.py --fmi 2
+    say "== stock fmpy: the global error per unit of tolerance, Model Exchange and Co-Simulation (FMI 2)"
+    "$PY" bench/model_exchange_global_error.py
     ;;
 *)
     say "usage: $0 [build|demo|test|test-fast|bench]"; exit 2
