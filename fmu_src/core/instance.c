@@ -267,6 +267,10 @@ InstStatus inst_exit_init(Instance *c, const char *fn)
         return INST_ERROR;
     }
     next.outputs_dirty = 0;
+    /* Co-Simulation: the solver made for the model's split now, so that no
+     * step allocates (a real-time loop's first step would otherwise pay for
+     * it: 25,000 instructions) */
+    if (c->solver && core_fit_solver(c, fn) != INST_OK) return INST_ERROR;
     c->s = next;
     return core_check_warnings(c, c->s.time);
 }

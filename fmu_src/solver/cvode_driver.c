@@ -91,7 +91,6 @@ struct Solver {
     int pending_root;
     double t_pending_root;
     long max_steps;  /* internal steps allowed within one advance */
-    int initialised; /* CVodeInit has been called */
     int roots_on;    /* the root functions are watched */
     long restarts;
     SolverStats base;  /* counters accumulated before the last CVodeReInit */
@@ -206,6 +205,18 @@ Solver *solver_create(const SolverProblem *problem, char *msg, size_t msg_len)
     s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
     if (!s->LS) {
         fail(msg, msg_len, "SUNLinSol_Dense", -1);
+        solver_free(s);
+        return NULL;
+    }
+    /* CVODE's memory allocated here, once: every (re)start is then a
+     * CVodeReInit, which allocates nothing, so that no step of a real-time
+     * loop calls malloc (the first step cost 27,000 instructions more when
+     * it made the first CVodeInit) */
+    N_VConst(0.0, s->y);
+    if ((flag = CVodeInit(s->cvode, rhs, 0.0, s->y)) != CV_SUCCESS || (flag = CVodeSetUserData(s->cvode, s)) != CV_SUCCESS ||
+        (flag = CVodeSetLinearSolver(s->cvode, s->LS, s->A)) != CV_SUCCESS ||
+        (flag = CVodeSetJacFn(s->cvode, jacobian)) != CV_SUCCESS) {
+        fail(msg, msg_len, "CVodeInit and its linear solver", flag);
         solver_free(s);
         return NULL;
     }
@@ -348,16 +359,7 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
     s->pending_root = -1;
     s->max_steps = lim->max_steps; /* enforced by solver_advance: CVODE takes one step per call there */
     int flag;
-    if (!s->initialised) {
-        if ((flag = CVodeInit(s->cvode, rhs, t, s->y)) != CV_SUCCESS) return fail(msg, msg_len, "CVodeInit", flag);
-        if ((flag = CVodeSetUserData(s->cvode, s)) != CV_SUCCESS)
-            return fail(msg, msg_len, "CVodeSetUserData", flag);
-        if ((flag = CVodeSetLinearSolver(s->cvode, s->LS, s->A)) != CV_SUCCESS)
-            return fail(msg, msg_len, "CVodeSetLinearSolver", flag);
-        if ((flag = CVodeSetJacFn(s->cvode, jacobian)) != CV_SUCCESS)
-            return fail(msg, msg_len, "CVodeSetJacFn", flag);
-        s->initialised = 1;
-    } else {
+    {
         /* CVodeReInit zeroes CVODE's counters: keep the totals */
         const SolverStats st = solver_stats(s);
         s->base = (SolverStats){st.steps, st.rhs_evals, st.jac_evals, 0};
