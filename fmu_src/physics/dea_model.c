@@ -235,6 +235,9 @@ static double deficit_rate(const DeaModel *m, const DeaPoint *p, double C, doubl
     return rate;
 }
 
+/* d2C/dx2 from dC/dx: C = c x^k, so C'' = (k - 1) C' / x. */
+static double capacitance_dx2(const DeaModel *m, double x, double dC) { return (m->cap_k - 1.0) * dC / x; }
+
 double dea_deficit_decay_rate(const DeaModel *m, double x)
 {
     return -film_charge_rate_dq(&m->circ, film_capacitance(&m->geom, x));
@@ -251,8 +254,9 @@ int dea_deficit_fast_mode(const DeaModel *m, const DeaTrajectory *tr, double t, 
         return 0;
     const double k = film_divider(&m->circ), V = tr->V_B;
     const double C = film_capacitance(&m->geom, x), dC = film_capacitance_dx(&m->geom, x);
-    const double d2C = (m->cap_k - 1.0) * dC / x; /* C = c x^k */
-    const double f = -k * V * dC * v, df = -k * V * (d2C * v * v + dC * a);
+    /* the drive is eq. 4's deficit rate at u = 0; its time derivative along x(t) */
+    const double f = film_deficit_rate(&m->circ, C, dC * v, 0.0, V);
+    const double df = -k * V * (capacitance_dx2(m, x, dC) * v * v + dC * a);
     const double dlambda = -lambda * dC * v / C;
     const double slow = f / lambda - (df / lambda - f * dlambda / (lambda * lambda)) / lambda;
     *amplitude = u - slow;
@@ -315,7 +319,7 @@ static ElectricalPartials electrical_partials(const DeaModel *m, const DeaPoint 
     const double k = film_divider(c);
     e.C = film_capacitance(&m->geom, p->x);
     e.dC = film_capacitance_dx(&m->geom, p->x);
-    e.d2C = (m->cap_k - 1.0) * e.dC / p->x; /* C = c x^k: C'' = (k - 1) C'/x */
+    e.d2C = capacitance_dx2(m, p->x, e.dC);
     e.q = film_charge_from_deficit(c, u, e.C, p->V_ref);
     e.dq_dx = k * e.dC * p->V_ref;
     e.V = e.q / e.C;

@@ -265,17 +265,23 @@ static double fast_phi_over(const Solver *s, double t_a, double rate_a, double t
     return h / 6.0 * (rate_a + 4.0 * mid + end);
 }
 
-/* The fast mode's share of its state at t: amplitude exp(-phi(t)) inside
- * its panels, 0 past them (below a millionth of the state's absolute
- * tolerance there). */
+/* The fast mode's share of its state at t inside panel j: amplitude
+ * exp(-phi(t)), phi from the panel's edge. */
+static double share_in_panel(const Solver *s, int j, double t)
+{
+    const FastMode *f = &s->fast;
+    return f->amplitude * exp(-(f->phi_edge[j] + fast_phi_over(s, f->t_edge[j], f->rate_edge[j], t)));
+}
+
+/* The fast mode's share of its state at t: inside its panels, 0 past
+ * them (below a millionth of the state's absolute tolerance there). */
 static double fast_share(const Solver *s, double t)
 {
     const FastMode *f = &s->fast;
     if (!f->on || !(t >= f->t_edge[0] && t <= f->t_edge[f->n_state])) return 0.0;
     int j = 0;
     while (j + 1 < f->n_state && t > f->t_edge[j + 1]) ++j;
-    const double phi = f->phi_edge[j] + fast_phi_over(s, f->t_edge[j], f->rate_edge[j], t);
-    return f->amplitude * exp(-phi);
+    return share_in_panel(s, j, t);
 }
 
 /* The first of the panels' edges at or past phi = s_needed (all of them
@@ -318,15 +324,15 @@ static void fast_setup(Solver *s, double t, const double *y, const double *absto
     f->n_quad = 0;
     const int n = s->problem.n_solved, nq = s->problem.n_quad;
     if (nq > 0) {
-        double y_slow[SOLVER_MAX_STATES], y_plus[SOLVER_MAX_STATES], y_minus[SOLVER_MAX_STATES];
+        /* the rates at the slow part w, at w + A (the state itself) and at w - A */
+        double y_slow[SOLVER_MAX_STATES], y_minus[SOLVER_MAX_STATES];
         double r_slow[SOLVER_MAX_STATES], r_plus[SOLVER_MAX_STATES], r_minus[SOLVER_MAX_STATES];
         memcpy(y_slow, y, sizeof(double) * (size_t)n);
         y_slow[f->index] -= A;
-        memcpy(y_plus, y, sizeof(double) * (size_t)n);
         memcpy(y_minus, y_slow, sizeof(double) * (size_t)n);
         y_minus[f->index] -= A;
         s->problem.quad_rates(t, y_slow, r_slow, s->problem.user);
-        s->problem.quad_rates(t, y_plus, r_plus, s->problem.user);
+        s->problem.quad_rates(t, y, r_plus, s->problem.user);
         s->problem.quad_rates(t, y_minus, r_minus, s->problem.user);
         double s_quad = 0.0;
         for (int i = 0; i < nq; ++i) {
@@ -358,15 +364,12 @@ int solver_restart(Solver *s, double t, const double *y, const double *scale, do
     s->quad_fit.valid = 0;
     s->pending_root = -1;
     s->max_steps = lim->max_steps; /* enforced by solver_advance: CVODE takes one step per call there */
+    /* CVodeReInit zeroes CVODE's counters: keep the totals */
+    const SolverStats st = solver_stats(s);
+    s->base = s->stats_cleared ? (SolverStats){0, 0, 0, 0} : (SolverStats){st.steps, st.rhs_evals, st.jac_evals, 0};
     int flag;
-    {
-        /* CVodeReInit zeroes CVODE's counters: keep the totals */
-        const SolverStats st = solver_stats(s);
-        s->base = (SolverStats){st.steps, st.rhs_evals, st.jac_evals, 0};
-        if (s->stats_cleared) s->base = (SolverStats){0, 0, 0, 0};
-        if ((flag = CVodeReInit(s->cvode, t, s->y)) != CV_SUCCESS) return fail(msg, msg_len, "CVodeReInit", flag);
-        s->cvode_stats = (SolverStats){0, 0, 0, 0};
-    }
+    if ((flag = CVodeReInit(s->cvode, t, s->y)) != CV_SUCCESS) return fail(msg, msg_len, "CVodeReInit", flag);
+    s->cvode_stats = (SolverStats){0, 0, 0, 0};
     s->stats_cleared = 0;
     s->restarts++;
     const int want_roots = use_roots && s->problem.n_roots > 0;
@@ -578,8 +581,7 @@ static int integrate_fast_share(Solver *s, double t0, double t1, double *q)
             double y[SOLVER_MAX_STATES], r_slow[SOLVER_MAX_STATES], r_whole[SOLVER_MAX_STATES];
             if (interpolate(s, t, y) != 0) return -1;
             s->problem.quad_rates(t, y, r_slow, s->problem.user);
-            const double phi = f->phi_edge[j] + fast_phi_over(s, f->t_edge[j], f->rate_edge[j], t);
-            y[f->index] += f->amplitude * exp(-phi);
+            y[f->index] += share_in_panel(s, j, t);
             s->problem.quad_rates(t, y, r_whole, s->problem.user);
             for (int i = 0; i < nq; ++i) q[i] += weight * (r_whole[i] - r_slow[i]);
         }
