@@ -24,7 +24,7 @@ Printed, not held to that bar (issue 28 is open on them):
 - F_f and F_ve, the Prony histories at BDF's global error of fmpy's
   CVODE at the user's rtol: 12 to 86 rtol of the range at 1e-6 and
   1e-8, where Co-Simulation, which runs its CVODE at a tenth of the
-  tolerance, is at 1.2 to 12.
+  tolerance, is at 1.5 to 12.
 - E_RE, the loss in the electrodes, whose rate R_E i_B^2 is the square
   of a small difference, i_B = (V_B - q / C_DE) / R_E: on a ramp the
   charge's relative error is magnified by x / (2 tau_RC v), 25,000 at
