@@ -157,6 +157,18 @@ void model_roots(const Model *m, const ModelTrajectory *tr, double t, const Mode
  * decay rate at t. */
 int model_fast_mode(const Model *m, const ModelTrajectory *tr, double t, const double *y, SolverFastMode *mode);
 double model_fast_rate(const Model *m, const ModelTrajectory *tr, double t);
+/* Model Exchange: what the environment's states are measured from after an
+ * event at t, the physical state there being y (referring to ref): the
+ * environment's state is y - offset, fixed until the next event; and how
+ * far the physical state may move from it before a completed step asks for
+ * an event to take it again (limit, INFINITY for never).  A master weighs a
+ * state's local error by rtol |state| + its absolute tolerance, so a state
+ * that is large beside the part that moves (a relaxation history, of the
+ * size of the stress, at rest) is integrated at a tolerance far looser than
+ * its output needs; measured from where it was, the state is as small as
+ * what moves.  The default: 0, the physical state. */
+void model_me_offsets(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                      double offset[MODEL_NSTATES], double limit[MODEL_NSTATES]);
 /* The model's event at t (an event root crossed, or an event of Model
  * Exchange): the state and its reference updated as the model requires
  * (an impact, a contact that begins or ends); rtol is the relative

@@ -162,6 +162,15 @@ const char *model_root_name(int i)
 }
 #endif
 
+#ifndef MODEL_HAS_ME_OFFSETS
+void model_me_offsets(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
+                      double offset[MODEL_NSTATES], double limit[MODEL_NSTATES])
+{
+    (void)m, (void)tr, (void)t, (void)ref, (void)y;
+    for (int i = 0; i < MODEL_NSTATES; ++i) offset[i] = 0.0, limit[i] = INFINITY;
+}
+#endif
+
 #ifndef MODEL_HAS_FAST_MODE
 int model_fast_mode(const Model *m, const ModelTrajectory *tr, double t, const double *y, SolverFastMode *mode)
 {

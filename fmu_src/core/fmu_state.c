@@ -77,6 +77,9 @@ static int validate_state(const Instance *c, const DynState *s, Model *m, char *
     for (int i = 0; i < MODEL_NSTATES; ++i)
         if (!isfinite(s->y[i])) return snprintf(msg, len, "state %d = %g is not finite", i, s->y[i]), -1;
     for (int i = 0; i < MODEL_NSTATES; ++i)
+        if (!isfinite(s->me_offset[i]))
+            return snprintf(msg, len, "the offset of state %d = %g is not finite", i, s->me_offset[i]), -1;
+    for (int i = 0; i < MODEL_NSTATES; ++i)
         if (!isfinite(s->stiffness_ref[i]))
             return snprintf(msg, len, "stiffness reference %d = %g is not finite", i, s->stiffness_ref[i]), -1;
     for (size_t i = 0; i < core_nvars; ++i) {

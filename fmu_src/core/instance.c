@@ -261,6 +261,7 @@ InstStatus inst_exit_init(Instance *c, const char *fn)
     next.tau_out = 0.0;
     next.traj = (ModelTrajectory){next.start_time, next.inputs};
     next.restart_pending = 1;
+    if (next.kind == KIND_MODEL_EXCHANGE) core_me_measure_from_here(&c->model, &next);
     next.mode = next.kind == KIND_CO_SIMULATION ? MODE_STEP_COMPLETE : MODE_EVENT;
     if (core_compute_outputs(c, &next, &next.outputs, &next.counters, c->msg, sizeof c->msg) != 0) {
         LOG_ERR(c, "%s: the initial state is refused: %s", fn, c->msg);

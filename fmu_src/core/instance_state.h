@@ -8,7 +8,7 @@
 
 #define STATE_MAGIC 0x44454153u /* "DEAS" */
 #define BLOB_MAGIC 0x44454142u  /* "DEAB" */
-#define BLOB_FORMAT 2u
+#define BLOB_FORMAT 3u
 
 typedef struct {
     ModelParams params;
@@ -18,6 +18,10 @@ typedef struct {
     SolverCounters counters;
     double y[MODEL_NSTATES]; /* Co-Simulation: the solver's state; Model Exchange: the environment's */
     ModelReference ref;      /* what the state in y refers to */
+    /* Model Exchange: what the environment's states in y are measured from
+     * (model_me_offsets, taken at the last event): the physical state is
+     * y + me_offset; 0 in Co-Simulation */
+    double me_offset[MODEL_NSTATES];
     double time, start_time, stop_time, rtol;
     int stop_time_defined;
     int mode, kind;

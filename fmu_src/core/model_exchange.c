@@ -57,7 +57,7 @@ static int jump_needs_restart(Instance *c)
         if (solver_dense_solve(MODEL_NSTATES, step, d) != 0) return 1;
         double sum = 0.0;
         for (int i = 0; i < MODEL_NSTATES; ++i) {
-            const double r = d[i] / (s->rtol * (fabs(p.y[i]) + nominal[i]));
+            const double r = d[i] / (s->rtol * (fabs(s->y[i]) + nominal[i])); /* the environment's state */
             sum += r * r;
         }
         if (!(sum <= ABSORBED_FRACTION * ABSORBED_FRACTION * MODEL_NSTATES)) return 1; /* NaN included */
@@ -110,12 +110,34 @@ InstStatus inst_set_states(Instance *c, const char *fn, const double x[], size_t
     return INST_OK;
 }
 
+void core_me_measure_from_here(const Model *m, DynState *s)
+{
+    const ModelInputs now = model_inputs_at(&s->traj, s->time);
+    ModelReference ref = s->ref;
+    model_reference_follow(&ref, &now);
+    double limit[MODEL_NSTATES];
+    model_me_offsets(m, &s->traj, s->time, &ref, s->y, s->me_offset, limit);
+    for (int i = 0; i < MODEL_NSTATES; ++i) s->y[i] -= s->me_offset[i];
+}
+
+void core_me_states(const DynState *s, const EvalPoint *p, const Model *m, double x[MODEL_NSTATES])
+{
+    if (s->mode & MODE_RUNNING) {
+        /* as the environment set them, bit for bit */
+        memcpy(x, s->y, sizeof s->y);
+        return;
+    }
+    double offset[MODEL_NSTATES], limit[MODEL_NSTATES];
+    model_me_offsets(m, &p->tr, p->t, &p->ref, p->y, offset, limit);
+    for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = p->y[i] - offset[i];
+}
+
 InstStatus inst_get_states(Instance *c, const char *fn, double x[], size_t n)
 {
     if (!check_count(c, fn, n, MODEL_NSTATES, "continuous states")) return INST_ERROR;
     if (core_ensure_model(c, fn) != INST_OK) return INST_ERROR;
     const EvalPoint p = core_evaluation_point(&c->model, &c->s);
-    memcpy(x, p.y, sizeof p.y);
+    core_me_states(&c->s, &p, &c->model, x);
     return INST_OK;
 }
 
@@ -246,6 +268,21 @@ static int stiffness_drifted(Instance *c)
     return 0;
 }
 
+/* Whether the offsets the states are measured from (model_me_offsets)
+ * would now be further from those taken than the model's limit: the states
+ * have then grown by as much, and the master's error weights with them.  A
+ * step event lets the FMU take them again (inst_update_discrete). */
+static int offsets_stale(Instance *c)
+{
+    if (!c->model_valid || c->s.mode != MODE_CONTINUOUS) return 0;
+    const EvalPoint p = core_evaluation_point(&c->model, &c->s);
+    double offset[MODEL_NSTATES], limit[MODEL_NSTATES];
+    model_me_offsets(&c->model, &p.tr, p.t, &p.ref, p.y, offset, limit);
+    for (int i = 0; i < MODEL_NSTATES; ++i)
+        if (!(fabs(offset[i] - c->s.me_offset[i]) <= limit[i])) return 1;
+    return 0;
+}
+
 InstStatus inst_enter_event_mode(Instance *c)
 {
     core_me_settle_inputs(c);
@@ -266,23 +303,36 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
     *next_time = 0.0;
     if (core_ensure_model(c, "update of the discrete states") != INST_OK) return INST_ERROR;
     EvalPoint p = core_evaluation_point(&c->model, &c->s);
-    double *y = p.y;
+    double y[MODEL_NSTATES];
+    memcpy(y, p.y, sizeof y);
     ModelReference ref = p.ref;
     /* the model's own event (the environment located an event indicator's
      * crossing, or the inputs jumped): impacts, contacts */
     if (model_event(&c->model, &p.tr, p.t, c->s.rtol, y, &ref))
         LOG_EVENT(c, "t = %s s: an event of the model", TXT_NUM(c->s.time));
+    /* the states measured again from where they relax to here (model_me_offsets):
+     * the environment restarts its solver at an event, so the offsets move
+     * only at one */
+    double offset[MODEL_NSTATES], limit[MODEL_NSTATES], x[MODEL_NSTATES];
+    model_me_offsets(&c->model, &p.tr, p.t, &ref, y, offset, limit);
+    const int same_offsets = memcmp(offset, c->s.me_offset, sizeof offset) == 0;
+    if (same_offsets && memcmp(y, p.y, sizeof p.y) == 0) {
+        memcpy(x, c->s.y, sizeof x); /* nothing moved: the values as set, bit for bit */
+    } else {
+        for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = y[i] - offset[i];
+    }
     /* only a change of the values is reported (FMI 2.0.4, 3.2.2: true when
      * nothing changed may loop for ever); after an input jump the values are
      * the same and masters restart at the event itself (fmpy does) */
-    *states_changed = memcmp(y, c->s.y, sizeof p.y) != 0;
+    *states_changed = memcmp(x, c->s.y, sizeof x) != 0;
     /* the nominals come from the parameters alone (model_nominals), which
      * are fixed after initialisation, so no event moves them (FMI 2.0.4
      * 3.2.2: a checker that copies nominals into its state vector on a true
      * flag is misled by one that is not so) */
     *nominals_changed = 0;
     c->s.input_jump = 0;
-    memcpy(c->s.y, y, sizeof p.y);
+    memcpy(c->s.y, x, sizeof x);
+    memcpy(c->s.me_offset, offset, sizeof offset);
     c->s.ref = ref;
     c->s.outputs_dirty = 1;
     if (core_refresh_outputs(c, "update of the discrete states") != INST_OK) return INST_OK;
@@ -310,11 +360,16 @@ InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, in
         LOG_EVENT(c, "t = %s s: a step event: the states' rates of decay moved by more than %g since the solver's "
                      "last restart, more than one Newton iteration on its old Jacobian follows",
                   TXT_NUM(c->s.time), STIFFNESS_DRIFT);
+    const int offset_event = !c->s.input_jump && !stiffness_event && offsets_stale(c);
+    if (offset_event)
+        LOG_EVENT(c, "t = %s s: a step event: the states have moved from what they are measured from by more than "
+                     "the model's limit",
+                  TXT_NUM(c->s.time));
     /* the states are physical and need no event; an input jump after the
      * solver has evaluated past it does when it matters to the solver's error
      * control (core_me_settle_inputs, jump_needs_restart), as do the model's
      * own events, through its event indicators */
-    *enter_event_mode = c->s.input_jump || stiffness_event;
+    *enter_event_mode = c->s.input_jump || stiffness_event || offset_event;
     if (c->s.input_jump)
         LOG_EVENT(c, "t = %s s: a step event: the inputs jumped after the solver had evaluated the model past "
                      "this instant, by more than its error control absorbs",

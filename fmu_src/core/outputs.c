@@ -25,14 +25,15 @@ ModelTrajectory core_output_trajectory(const DynState *s, double *t)
     return (ModelTrajectory){0.0, s->inputs};
 }
 
-/* Model Exchange's state is the physical state (model_physical_reference):
- * it depends on no input, so inputs set at any instant are used as they are
- * and nothing is ever re-expressed; the reference only follows the inputs
- * (the position the capacitance is evaluated at). */
+/* Model Exchange's state is the physical state (model_physical_reference)
+ * less the offsets taken at the last event: it depends on no input, so
+ * inputs set at any instant are used as they are and nothing is ever
+ * re-expressed; the reference only follows the inputs (the position the
+ * capacitance is evaluated at). */
 static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
 {
     const ModelInputs now = model_inputs_at(&s->traj, s->time);
-    memcpy(y, s->y, sizeof s->y);
+    for (int i = 0; i < MODEL_NSTATES; ++i) y[i] = s->y[i] + s->me_offset[i];
     *ref = s->ref;
     model_reference_follow(ref, &now);
 }

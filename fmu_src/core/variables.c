@@ -28,7 +28,11 @@ static int local_value(Instance *c, const VarInfo *v, double *value)
     const ModelReference physical = model_physical_reference(&ref);
     model_rebase(&c->model, y, &ref, &physical);
     ref = physical;
-    if (v->group == VG_STATE) {
+    if (v->group == VG_STATE && c->s.kind == KIND_MODEL_EXCHANGE) {
+        double x[MODEL_NSTATES]; /* the environment's states */
+        core_me_states(&c->s, &p, &c->model, x);
+        *value = x[v->offset];
+    } else if (v->group == VG_STATE) {
         *value = y[v->offset];
     } else if (v->group == VG_INDICATOR) {
         double g[MODEL_NROOTS > 0 ? MODEL_NROOTS : 1];

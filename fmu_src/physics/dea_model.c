@@ -96,14 +96,20 @@ double dea_elastic_stress(const DeaModel *m, double x) { return elastic_stress(m
 static void outputs_at_stress(const DeaModel *m, double x, double a, double V_B, double sigma_e,
                               const double y[DEA_NSTATES], const DeaChargeRef *ref, DeaOutputs *o);
 
+void dea_relaxed_histories(const DeaModel *m, double x, double y[DEA_NSTATES])
+{
+    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
+    double h[DEA_PRONY_TERMS];
+    qlv_relaxed_history(&m->prony, elastic_stress(m, x), h);
+    for (int i = 0; i < m->prony.n; ++i) y[DEA_HISTORY_STATE[i]] = h[i];
+}
+
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES])
 {
     /* the electrical steady state is a zero charge deficit */
-    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
-    if (!m->relaxed_at_start) return;
-    double h[DEA_PRONY_TERMS];
-    qlv_relaxed_history(&m->prony, elastic_stress(m, in->x), h);
-    for (int i = 0; i < m->prony.n; ++i) y[DEA_HISTORY_STATE[i]] = h[i];
+    if (m->relaxed_at_start) dea_relaxed_histories(m, in->x, y);
+    else
+        for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
 }
 
 double dea_charge(const DeaModel *m, const double y[DEA_NSTATES], const DeaChargeRef *ref)
@@ -188,12 +194,20 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
     for (int i = ST_EB; i <= ST_WEM; ++i) scale[i] = fmax(C * V * V, fabs(y[i]));
 }
 
+#define HISTORY_NOMINAL_SHARE 0.03
 void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
 {
     const FilmGeometry *g = &m->geom;
     const double E = m->E_breakdown;
     nominal[ST_U] = g->eps * E * g->x_ref * g->lambda_p * g->y_ref;
-    for (int b = 0; b < DEA_PRONY_TERMS; ++b) nominal[DEA_HISTORY_STATE[b]] = ogden_modulus_scale(&m->ogden);
+    /* the histories: Model Exchange's states are their changes since the
+     * last event, up to a modulus scale (model_me_offsets), and a master's
+     * absolute tolerance rtol x nominal must lie well below the stress a
+     * stroke moves, itself about ten modulus scales on the seed's film: 3 %
+     * of the scale.  Measured in stock fmpy over the issue-28 matrix: at 1
+     * modulus scale F_f up to 27 rtol of its range, at 10 % 10.5, at 3 % 7.1 */
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b)
+        nominal[DEA_HISTORY_STATE[b]] = HISTORY_NOMINAL_SHARE * ogden_modulus_scale(&m->ogden);
     const double energy = 0.5 * g->eps * E * E * g->x_ref * g->y_ref * g->z_ref;
     for (int i = ST_EB; i <= ST_WEM; ++i) nominal[i] = energy;
     /* a nominal must be > 0 and finite (FMI 2.0.4, 3.2.2): the magnitude

@@ -7,24 +7,25 @@ a table sampled every millisecond, whole runs (no windows): the existing
 matrix's cases (work cycles, ramp-hold tests, random acceleration) and
 steady ramps from 0.1 to 20 mm/s over 8 to 60 s, at rtol 1e-4 to 1e-10.
 
-What is checked, and why those outputs: the charge q and the energy
-accounts E_B and E_RL have no direct feedthrough from any input, so
-at every point they are the states' own accuracy; they must lie within
-10 rtol of their range, or 1e-7 where that is larger, of the tight run.
-Before this round they did not: on a 5 mm/s ramp at rtol 1e-6 q was 36
-rtol of its range off, E_B 36, on the 10 mm/s ramp 46 (fmpy's CVODE kept
-one Jacobian while the charge's rate of decay, 1/(R C_DE(x)), fell 6.6
-times along the stroke; now the FMU asks for a step event when it has
-moved 15 %).
+What is checked, and why those outputs: the charge q, the film forces F_f
+and F_ve and the energy accounts E_B and E_RL have no direct feedthrough
+from an input that jumps in these tables, so at every point they are the
+states' own accuracy; they must lie within 10 rtol of their range, or 1e-7
+where that is larger, of the tight run.  Before issue 28 they did not:
+- q and E_B, 36 rtol of their range on a 5 mm/s ramp at rtol 1e-6, 46 on
+  the 10 mm/s one: fmpy's CVODE kept one Jacobian while the charge's rate
+  of decay, 1/(R C_DE(x)), fell 6.6 times along the stroke; now the FMU asks
+  for a step event when it has moved 15 %.
+- F_f and F_ve, 12 to 86 rtol of their range at 1e-6 and 1e-8: the Prony
+  histories, of the size of c_i sigma_e, several times the force's range,
+  were weighed by fmpy at rtol times that size.  Now Model Exchange's
+  history states are their changes since the last event (model_me_offsets),
+  with a nominal of 3 % of the modulus scale.
 
 Printed, not held to that bar (issue 28 is open on them):
 - W_em, whose absolute tolerance in the master is rtol times its
-  nominal, 0.149 J, 3.5 times its range over the work cycle: 3.6 to 54
-  rtol of its range.
-- F_f and F_ve, the Prony histories at BDF's global error of fmpy's
-  CVODE at the user's rtol: 12 to 86 rtol of the range at 1e-6 and
-  1e-8, where Co-Simulation, which runs its CVODE at a tenth of the
-  tolerance, is at 1.5 to 12.
+  nominal, 0.149 J, 3.5 times its range over the work cycle: within 6
+  rtol of its range but for the random drive at 1e-8 (33).
 - E_RE, the loss in the electrodes, whose rate R_E i_B^2 is the square
   of a small difference, i_B = (V_B - q / C_DE) / R_E: on a ramp the
   charge's relative error is magnified by x / (2 tau_RC v), 25,000 at
@@ -45,8 +46,8 @@ from deasim.runtime.profiles import MotionProfile, VoltageProfile
 from test_model_exchange_in_fmpy import CASES, last_per_time, step_events, table
 
 MM = 1e-3
-HELD = ("q", "E_B", "E_RL")
-REPORTED = ("F_f", "F_ve", "E_RE", "W_em")
+HELD = ("q", "F_f", "F_ve", "E_B", "E_RL")
+REPORTED = ("E_RE", "W_em")
 RTOLS = (1e-4, 1e-6, 1e-8, 1e-10)
 
 
@@ -109,19 +110,13 @@ for _speed, _duration in ((0.1, 60.0), (1.0, 30.0), (5.0, 8.0), (20.0, 8.0)):
     ALL[f"steady-{_speed:g}mm/s-{_duration:g}s"] = (lambda s=_speed, d=_duration: steady_ramp(s, d))
 
 
-# Known and open (issue 28): at rtol 1e-8, q and E_B on the steady 5 and
-# 20 mm/s ramps end up 2.0 and 1.04 times the bar (1e-7 of their range)
-# off, for 1 to 3 ms after the ramp's end. The table's last ramp row takes
-# x 5 or 20 um past the stop, and both interfaces meet that jump back at
-# the next row: an RC transient of 0.6 ms, which fmpy's CVODE, restarted
-# there at order 1, integrates at the user's tolerance. The error is 1e-13
-# just before the restart and within the bar 3 ms after it. Which drives
-# miss depends on the tolerance to within 15 %: two more states (the
-# optional Prony branches 3 and 4, zero here) shrink fmpy's error norm by
-# sqrt(7/9), and moved the misses from ramp-hold 1 and 10 mm/s and steady
-# 1 mm/s to these two. Every other rtol and case holds.
-KNOWN = {c: "q, E_B 1.04-2.0x the bar at rtol 1e-8, at the ramp's end (issue 28, open)"
-         for c in ("steady-5mm/s-8s", "steady-20mm/s-8s")}
+# No case is known to miss.  Until the histories were measured from the last
+# event, q and E_B on the steady 5 and 20 mm/s ramps missed at rtol 1e-8 (2.0
+# and 1.04 times the bar), for 1 to 3 ms after the ramp's end, where fmpy's
+# CVODE restarts at order 1 on the table's jump back from 5 or 20 um past the
+# stop; the histories' smaller nominal tightened fmpy's steps there too, and
+# they are now at 7.4 and 6.5 rtol of their range.
+KNOWN: dict[str, str] = {}
 
 
 @pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.xfail(reason=KNOWN[c], strict=True))

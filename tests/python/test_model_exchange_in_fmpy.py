@@ -53,6 +53,7 @@ MM = 1e-3
 ROW = 1e-3  # the tables' sampling interval
 COMPARED = ("F_f", "F_a", "F_ve", "F_em", "q", "i_B")
 STATES = ("state.q", "state.h1", "state.h2")
+HISTORY_RATES = ("der(state.h1)", "der(state.h2)")
 EXPLORE = bool(os.environ.get("DEASIM_EXPLORE"))
 
 
@@ -144,7 +145,7 @@ def run_both(fmu: Path, tab: np.ndarray, t0: float, t1: float, dt: float, rtol: 
     cs = simulate_fmu(str(fmu), fmi_type="CoSimulation", output=list(COMPARED) + ["C_DE"], **kw)
     t_cs = time.perf_counter() - t
     t = time.perf_counter()
-    me = simulate_fmu(str(fmu), fmi_type="ModelExchange", output=list(COMPARED) + ["C_DE", *STATES], **kw)
+    me = simulate_fmu(str(fmu), fmi_type="ModelExchange", output=list(COMPARED) + ["C_DE", *STATES, *HISTORY_RATES], **kw)
     t_me = time.perf_counter() - t
     return cs, last_per_time(me), t_cs, t_me, step_events(me)
 
@@ -166,8 +167,15 @@ def post_jump_bounds(fmi2_path: Path, interface: str, tab: np.ndarray, me: np.nd
             now = {n: interp(tab, tk, n) for n in ("V_B", "x", "v", "a")}
             drv.set_time(tk)
             drv.set_real(now)
-            drv.set_states(np.array([me[s][k] for s in STATES]
-                                    + list(drv.continuous_states()[1][len(STATES):])))
+            # Model Exchange's histories are measured from where they were at
+            # the run's last event, this instance's from its own: the run's
+            # physical history is where the rate der(h_i) = -nu_i (c_i
+            # sigma_e + h_i) is the run's, at the same x
+            states = np.array([me[s][k] for s in STATES] + list(drv.continuous_states()[1][len(STATES):]))
+            drv.set_states(states)
+            for i, rate in enumerate(HISTORY_RATES, start=1):
+                states[i] += (drv.get(rate) - me[rate][k]) / drv.get(f"prony.nu{i}")
+            drv.set_states(states)
             gaps = {u: abs(cs_in[u] - now[u]) for u in ("x", "a", "V_B")}
             total = sum(np.abs(drv.dd(COMPARED, [u], [1.0])) * gap for u, gap in gaps.items() if gap > 0.0)
             bounds[k] = dict(zip(COMPARED, np.broadcast_to(total, len(COMPARED)).tolist()))
