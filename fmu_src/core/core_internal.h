@@ -101,15 +101,15 @@ int core_compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, Solv
 InstStatus core_update_outputs(Instance *c, const char *fn);
 InstStatus core_check_warnings(Instance *c, double t);
 
-/* ---- variables.c */
-void core_me_inputs_set(DynState *s, const ModelTrajectory *before);
-/* ---- model_exchange.c */
 /* The physical state in s->y (s->me_offset 0) re-expressed as Model
  * Exchange holds it, measured from the offsets at s's time and inputs. */
 void core_me_measure_from_here(const Model *m, DynState *s);
 /* Model Exchange's states as the environment holds them, at the point p
  * (before initialisation, the initial state's). */
 void core_me_states(const DynState *s, const EvalPoint *p, const Model *m, double x[MODEL_NSTATES]);
+
+/* ---- variables.c */
+void core_me_inputs_set(DynState *s, const ModelTrajectory *before);
 void core_me_settle_inputs(Instance *c);
 
 #endif

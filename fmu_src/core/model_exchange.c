@@ -110,28 +110,6 @@ InstStatus inst_set_states(Instance *c, const char *fn, const double x[], size_t
     return INST_OK;
 }
 
-void core_me_measure_from_here(const Model *m, DynState *s)
-{
-    const ModelInputs now = model_inputs_at(&s->traj, s->time);
-    ModelReference ref = s->ref;
-    model_reference_follow(&ref, &now);
-    double limit[MODEL_NSTATES];
-    model_me_offsets(m, &s->traj, s->time, &ref, s->y, s->me_offset, limit);
-    for (int i = 0; i < MODEL_NSTATES; ++i) s->y[i] -= s->me_offset[i];
-}
-
-void core_me_states(const DynState *s, const EvalPoint *p, const Model *m, double x[MODEL_NSTATES])
-{
-    if (s->mode & MODE_RUNNING) {
-        /* as the environment set them, bit for bit */
-        memcpy(x, s->y, sizeof s->y);
-        return;
-    }
-    double offset[MODEL_NSTATES], limit[MODEL_NSTATES];
-    model_me_offsets(m, &p->tr, p->t, &p->ref, p->y, offset, limit);
-    for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = p->y[i] - offset[i];
-}
-
 InstStatus inst_get_states(Instance *c, const char *fn, double x[], size_t n)
 {
     if (!check_count(c, fn, n, MODEL_NSTATES, "continuous states")) return INST_ERROR;

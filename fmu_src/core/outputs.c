@@ -38,6 +38,28 @@ static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *
     model_reference_follow(ref, &now);
 }
 
+void core_me_measure_from_here(const Model *m, DynState *s)
+{
+    const ModelInputs now = model_inputs_at(&s->traj, s->time);
+    ModelReference ref = s->ref;
+    model_reference_follow(&ref, &now);
+    double limit[MODEL_NSTATES];
+    model_me_offsets(m, &s->traj, s->time, &ref, s->y, s->me_offset, limit);
+    for (int i = 0; i < MODEL_NSTATES; ++i) s->y[i] -= s->me_offset[i];
+}
+
+void core_me_states(const DynState *s, const EvalPoint *p, const Model *m, double x[MODEL_NSTATES])
+{
+    if (s->mode & MODE_RUNNING) {
+        /* as the environment set them, bit for bit */
+        memcpy(x, s->y, sizeof s->y);
+        return;
+    }
+    double offset[MODEL_NSTATES], limit[MODEL_NSTATES];
+    model_me_offsets(m, &p->tr, p->t, &p->ref, p->y, offset, limit);
+    for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = p->y[i] - offset[i];
+}
+
 /* The initial state at the inputs, as the interface holds it: Model
  * Exchange's in its physical form. */
 void core_initial_state(const Model *m, int kind, const ModelInputs *in, double y[MODEL_NSTATES],
