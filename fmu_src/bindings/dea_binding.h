@@ -76,10 +76,10 @@ typedef DeaOutputPartials ModelOutputPartials;
     SOLVER_COUNTER_ROWS(X) \
     \
     X(141, "state.q", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge on the electrodes (eq. 4), the same in every interface (Co-Simulation integrates it internally as its deficit from k C_DE(x) V_B, k = R_L / (R_E + R_L))") \
-    X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1, sigma_21 - c1 sigma_e (eqs. 19-22)") \
-    X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2, sigma_22 - c2 sigma_e (eqs. 19-22)") \
-    X(144, "state.h3", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H3, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 3 (0 unless prony.c3 > 0)") \
-    X(145, "state.h4", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H4, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 4 (0 unless prony.c4 > 0)") \
+    X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1, sigma_21 - c1 sigma_e (eqs. 19-22); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
+    X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2, sigma_22 - c2 sigma_e (eqs. 19-22); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
+    X(144, "state.h3", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H3, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 3 (0 unless prony.c3 > 0); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
+    X(145, "state.h4", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, ST_H4, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 4 (0 unless prony.c4 > 0); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
     X(151, "der(state.q)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_U, "A", 0, RANGE_ANY, DEP_V_B | DEP_X | DEP_U, 141, "Rate of the charge, (V_B - q / C_DE) / R_E - q / (C_DE R_L) (eq. 4)") \
     X(152, "der(state.h1)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H1, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H1), 142, "Rate of the branch-1 history, -nu1 (c1 sigma_e + h1)") \
     X(153, "der(state.h2)", REAL, LOCAL, CONTINUOUS, CALCULATED, DERIVATIVE, ST_H2, "Pa/s", 0, RANGE_ANY, DEP_X | DEP_ST(ST_H2), 143, "Rate of the branch-2 history, -nu2 (c2 sigma_e + h2)") \

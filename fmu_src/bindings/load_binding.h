@@ -71,10 +71,10 @@ typedef LoadOutputPartials ModelOutputPartials;
     SOLVER_COUNTER_ROWS(X) \
     \
     X(141, "state.q", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_U, "C", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: the charge on the electrodes (eq. 4), the same in every interface (Co-Simulation integrates it internally as its deficit from k C_DE(x) V_B, k = R_L / (R_E + R_L))") \
-    X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1 (eqs. 19-22)") \
-    X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2 (eqs. 19-22)") \
-    X(144, "state.h3", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H3, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 3 (0 unless prony.c3 > 0)") \
-    X(145, "state.h4", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H4, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 4 (0 unless prony.c4 > 0)") \
+    X(142, "state.h1", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H1, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 1 (eqs. 19-22); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
+    X(143, "state.h2", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H2, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 2 (eqs. 19-22); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
+    X(144, "state.h3", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H3, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 3 (0 unless prony.c3 > 0); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
+    X(145, "state.h4", REAL, LOCAL, CONTINUOUS, CALCULATED, STATE, LS_H4, "Pa", 0, RANGE_ANY, DEP_NONE, 0, "Continuous state: Prony history stress of branch 4 (0 unless prony.c4 > 0); in Model Exchange its change since the last event (the FMU measures it from its value there)") \
     X(161, "x", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, x, "m", 0, RANGE_ANY, DEP_X, 0, "Platform position = actuator length = slider position r_s (a state)") \
     X(162, "v", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, v, "m/s", 0, RANGE_ANY, DEP_V, 0, "Platform velocity (a state)") \
     X(163, "a", REAL, OUTPUT, CONTINUOUS, CALCULATED, MODEL, a, "m/s2", 0, RANGE_ANY, DEP_A, 0, "Platform acceleration from the equation of motion (eq. 30 with the platform free); 0 at a stop") \

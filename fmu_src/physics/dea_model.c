@@ -195,6 +195,7 @@ void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA
 }
 
 #define HISTORY_NOMINAL_SHARE 0.03
+#define WORK_NOMINAL_SHARE 0.1
 void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
 {
     const FilmGeometry *g = &m->geom;
@@ -203,13 +204,21 @@ void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
     /* the histories: Model Exchange's states are their changes since the
      * last event, up to a modulus scale (model_me_offsets), and a master's
      * absolute tolerance rtol x nominal must lie well below the stress a
-     * stroke moves, itself about ten modulus scales on the seed's film: 3 %
-     * of the scale.  Measured in stock fmpy over the issue-28 matrix: at 1
-     * modulus scale F_f up to 27 rtol of its range, at 10 % 10.5, at 3 % 7.1 */
+     * stroke moves (the seed's 14 to 36 mm moves h1 by 11 modulus scales):
+     * 3 % of the scale.  Measured in stock fmpy over the issue-28 matrix, F_f
+     * up to 27 rtol of its range with the scale itself, 10.5 with 10 % and
+     * 7.1 with 3 % */
     for (int b = 0; b < DEA_PRONY_TERMS; ++b)
         nominal[DEA_HISTORY_STATE[b]] = HISTORY_NOMINAL_SHARE * ogden_modulus_scale(&m->ogden);
+    /* the energies: the electrostatic energy at the breakdown field in the
+     * film's volume; the mechanical work a tenth of it, since it is a small
+     * part of what the source delivers (0.043 J over the work cycle, against
+     * 0.149 J): with the whole, W_em was 33 rtol of its range off on the
+     * random drive at rtol 1e-8, with a tenth 7.5 (and a smooth sine's step
+     * events at rtol 1e-6 rise from 50 to 76 of 2,000) */
     const double energy = 0.5 * g->eps * E * E * g->x_ref * g->y_ref * g->z_ref;
     for (int i = ST_EB; i <= ST_WEM; ++i) nominal[i] = energy;
+    nominal[ST_WEM] = WORK_NOMINAL_SHARE * energy;
     /* a nominal must be > 0 and finite (FMI 2.0.4, 3.2.2): the magnitude
      * limit of the parameters keeps each product finite, and a degenerate
      * product falls back to 1 as the standard asks for an unknown one */

@@ -8,7 +8,9 @@
   before each update the test reads the states and nominals, after it
   again, and compares with the flags.  Each model's events are there: the
   input events of repeated-time rows and the step events (position FMU),
-  the impacts on the stops (load FMU).
+  the impacts on the stops (load FMU); at each, in both FMUs, the
+  histories are measured again from their values there (model_me_offsets),
+  so the values change wherever a history has moved since the last event.
 - The step event for a stiffness that moved since the master's last
   restart (model_exchange.c, stiffness_drifted): asked for exactly when
   the charge's rate of decay, -(1/R_E + 1/R_L) / C_DE(x), has moved by more
@@ -137,6 +139,58 @@ def test_a_step_event_exactly_when_the_charge_rate_of_decay_moved_by_15_percent(
         drv.set_time(0.04)
         st, event = drv.completed_integrator_step()
         assert st == OK and not event
+    finally:
+        drv.free()
+
+
+@pytest.mark.parametrize("interface", ["fmi2-me", "fmi3-me"])
+def test_model_exchange_histories_are_measured_from_the_last_event(fmu_path, interface):
+    """model_me_offsets (dea_binding.c): Model Exchange's state.h1 and
+    state.h2 are the histories' changes since the last event.  At an event
+    the FMU measures them again from there: the environment's states become
+    0, valuesOfContinuousStatesChanged says so, and every output and rate is
+    the same bit for bit, since the physical state is.  A completed step
+    asks for that event once a history has moved a modulus scale (|mu1| +
+    |mu2|, eq. 13) from where it is measured: 1 % short of it no event, 1 %
+    past it one.  The nominal of each is 3 % of the scale."""
+    drv = Driver(fmu_path, interface)
+    outputs = ["F_f", "F_ve", "F_em", "q", "i_B", "der(state.h1)", "der(state.h2)", "der(state.q)"]
+    try:
+        assert drv.init(params={"frame.enabled": False}, inputs={"x": 0.016, "V_B": 4000.0}) == OK
+        scale = abs(drv.get("ogden.mu1")) + abs(drv.get("ogden.mu2"))
+        _, y0 = drv.continuous_states()
+        _, nominal = drv.nominals()
+        names = [v.name for v in drv.states_in_derivative_order()]
+        h = [names.index(n) for n in ("state.h1", "state.h2")]
+        assert np.all(y0[h] == 0.0), y0  # relaxed at the start: measured from there
+        assert np.allclose(nominal[h], 0.03 * scale, rtol=1e-12, atol=0)
+        for k, (branch, share, event_expected) in enumerate([(0, 0.99, False), (1, 0.99, False),
+                                                             (0, 1.01, True), (1, -1.01, True)]):
+            y = y0.copy()
+            y[h[branch]] = share * scale
+            drv.set_time(0.01 * (k + 1))
+            assert drv.set_states(y) == OK
+            assert drv.get("state.h1") == y[h[0]] and drv.get("state.h2") == y[h[1]]
+            st, event = drv.completed_integrator_step()
+            assert st == OK and event == event_expected, (branch, share)
+            if not event:
+                continue
+            before = drv.get_real(outputs)
+            assert drv.call("fmi2EnterEventMode") == OK and drv.event_update() == OK
+            assert drv.states_changed
+            _, after_event = drv.continuous_states()
+            assert np.all(after_event[h] == 0.0) and np.array_equal(np.delete(after_event, h), np.delete(y, h))
+            assert drv.get_real(outputs) == before
+            assert drv.call("fmi2EnterContinuousTimeMode") == OK
+            # measured from the new place: the same physical history, no further event
+            st, event = drv.completed_integrator_step()
+            assert st == OK and not event
+            assert drv.get_real(outputs) == before
+            # the next event, with nothing moved, changes nothing
+            assert drv.call("fmi2EnterEventMode") == OK and drv.event_update() == OK
+            assert not drv.states_changed
+            assert drv.call("fmi2EnterContinuousTimeMode") == OK
+            y0 = after_event
     finally:
         drv.free()
 

@@ -8,7 +8,7 @@ matrix's cases (work cycles, ramp-hold tests, random acceleration) and
 steady ramps from 0.1 to 20 mm/s over 8 to 60 s, at rtol 1e-4 to 1e-10.
 
 What is checked, and why those outputs: the charge q, the film forces F_f
-and F_ve and the energy accounts E_B and E_RL have no direct feedthrough
+and F_ve and the energy accounts E_B, E_RL and W_em have no direct feedthrough
 from an input that jumps in these tables, so at every point they are the
 states' own accuracy; they must lie within 10 rtol of their range, or 1e-7
 where that is larger, of the tight run.  Before issue 28 they did not:
@@ -21,11 +21,11 @@ where that is larger, of the tight run.  Before issue 28 they did not:
   were weighed by fmpy at rtol times that size.  Now Model Exchange's
   history states are their changes since the last event (model_me_offsets),
   with a nominal of 3 % of the modulus scale.
+- W_em, up to 54 rtol of its range: its nominal, the electrostatic energy at
+  breakdown in the film, was 3.5 times its range over the work cycle; it is
+  now a tenth of that.
 
-Printed, not held to that bar (issue 28 is open on them):
-- W_em, whose absolute tolerance in the master is rtol times its
-  nominal, 0.149 J, 3.5 times its range over the work cycle: within 6
-  rtol of its range but for the random drive at 1e-8 (33).
+Printed, not held to that bar (issue 28 is open on it):
 - E_RE, the loss in the electrodes, whose rate R_E i_B^2 is the square
   of a small difference, i_B = (V_B - q / C_DE) / R_E: on a ramp the
   charge's relative error is magnified by x / (2 tau_RC v), 25,000 at
@@ -46,8 +46,8 @@ from deasim.runtime.profiles import MotionProfile, VoltageProfile
 from test_model_exchange_in_fmpy import CASES, last_per_time, step_events, table
 
 MM = 1e-3
-HELD = ("q", "F_f", "F_ve", "E_B", "E_RL")
-REPORTED = ("E_RE", "W_em")
+HELD = ("q", "F_f", "F_ve", "E_B", "E_RL", "W_em")
+REPORTED = ("E_RE",)
 RTOLS = (1e-4, 1e-6, 1e-8, 1e-10)
 
 
