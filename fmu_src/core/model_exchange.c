@@ -288,9 +288,9 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
      * crossing, or the inputs jumped): impacts, contacts */
     if (model_event(&c->model, &p.tr, p.t, c->s.rtol, y, &ref))
         LOG_EVENT(c, "t = %s s: an event of the model", TXT_NUM(c->s.time));
-    /* the states measured again from where they relax to here (model_me_offsets):
+    /* the states measured again from their values here (model_me_offsets):
      * the environment restarts its solver at an event, so the offsets move
-     * only at one */
+     * only at one, and the physical state, and every output, stays */
     double offset[MODEL_NSTATES], limit[MODEL_NSTATES], x[MODEL_NSTATES];
     model_me_offsets(&c->model, &p.tr, p.t, &ref, y, offset, limit);
     const int same_offsets = memcmp(offset, c->s.me_offset, sizeof offset) == 0;
@@ -300,8 +300,9 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
         for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = y[i] - offset[i];
     }
     /* only a change of the values is reported (FMI 2.0.4, 3.2.2: true when
-     * nothing changed may loop for ever); after an input jump the values are
-     * the same and masters restart at the event itself (fmpy does) */
+     * nothing changed may loop for ever); after an input jump on a state
+     * that has not moved the values are the same and masters restart at the
+     * event itself (fmpy does) */
     *states_changed = memcmp(x, c->s.y, sizeof x) != 0;
     /* the nominals come from the parameters alone (model_nominals), which
      * are fixed after initialisation, so no event moves them (FMI 2.0.4
@@ -343,10 +344,11 @@ InstStatus inst_completed_integrator_step(Instance *c, int *enter_event_mode, in
         LOG_EVENT(c, "t = %s s: a step event: the states have moved from what they are measured from by more than "
                      "the model's limit",
                   TXT_NUM(c->s.time));
-    /* the states are physical and need no event; an input jump after the
-     * solver has evaluated past it does when it matters to the solver's error
-     * control (core_me_settle_inputs, jump_needs_restart), as do the model's
-     * own events, through its event indicators */
+    /* the states depend on no input and need no event of their own but to be
+     * measured again (offsets_stale); an input jump after the solver has
+     * evaluated past it does when it matters to the solver's error control
+     * (core_me_settle_inputs, jump_needs_restart), as do the model's own
+     * events, through its event indicators */
     *enter_event_mode = c->s.input_jump || stiffness_event || offset_event;
     if (c->s.input_jump)
         LOG_EVENT(c, "t = %s s: a step event: the inputs jumped after the solver had evaluated the model past "

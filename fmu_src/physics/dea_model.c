@@ -96,20 +96,14 @@ double dea_elastic_stress(const DeaModel *m, double x) { return elastic_stress(m
 static void outputs_at_stress(const DeaModel *m, double x, double a, double V_B, double sigma_e,
                               const double y[DEA_NSTATES], const DeaChargeRef *ref, DeaOutputs *o);
 
-void dea_relaxed_histories(const DeaModel *m, double x, double y[DEA_NSTATES])
-{
-    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
-    double h[DEA_PRONY_TERMS];
-    qlv_relaxed_history(&m->prony, elastic_stress(m, x), h);
-    for (int i = 0; i < m->prony.n; ++i) y[DEA_HISTORY_STATE[i]] = h[i];
-}
-
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES])
 {
     /* the electrical steady state is a zero charge deficit */
-    if (m->relaxed_at_start) dea_relaxed_histories(m, in->x, y);
-    else
-        for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
+    for (int i = 0; i < DEA_NSTATES; ++i) y[i] = 0.0;
+    if (!m->relaxed_at_start) return;
+    double h[DEA_PRONY_TERMS];
+    qlv_relaxed_history(&m->prony, elastic_stress(m, in->x), h);
+    for (int i = 0; i < m->prony.n; ++i) y[DEA_HISTORY_STATE[i]] = h[i];
 }
 
 double dea_charge(const DeaModel *m, const double y[DEA_NSTATES], const DeaChargeRef *ref)

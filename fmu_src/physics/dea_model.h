@@ -170,9 +170,6 @@ int dea_model_build(const DeaParams *p, DeaModel *m, char *msg, size_t msg_len);
  * CVODE's, the n_quad after them quadratures (DEA_NODE and DEA_NQUAD with
  * the seed's two Prony terms, all states and none with more). */
 void dea_solved_states(const DeaModel *m, int *n_solved, int *n_quad);
-/* The state with the histories of a film that has rested at x for ever
- * (eq. 22 at rest: h_i = -c_i sigma_e(x)) and every other entry 0. */
-void dea_relaxed_histories(const DeaModel *m, double x, double y[DEA_NSTATES]);
 /* Initial state at the inputs (contract: electrical steady state, film
  * relaxed or freshly stretched, energy integrals zero). */
 void dea_initial_state(const DeaModel *m, const DeaInputs *in, double y[DEA_NSTATES]);
