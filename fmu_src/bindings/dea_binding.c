@@ -114,24 +114,11 @@ void model_rebase(const Model *m, double y[MODEL_NSTATES], const ModelReference 
     dea_rebase_charge(m, y, from, to);
 }
 
-/* Model Exchange's histories measured from their values at the last event:
- * the environment's state.h_i is the change of h_i since then.  The
- * physical histories are of the size of c_i sigma_e, several times the
- * force's range over a stroke, and a master weighs each step's error by
- * rtol times the state's magnitude: a 1 mm/s ramp at rtol 1e-8 in stock
- * fmpy left F_f 86 rtol of its range off a tight run.  Measured from the
- * last event, a history is as large as it has moved since, and a completed
- * step asks for an event once that is a modulus scale (sum |mu_k|, eq. 13):
- * about a tenth of the stress a stroke moves. */
 void model_me_offsets(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                       double offset[MODEL_NSTATES], double limit[MODEL_NSTATES])
 {
     (void)tr, (void)t, (void)ref;
-    for (int i = 0; i < MODEL_NSTATES; ++i) offset[i] = 0.0, limit[i] = INFINITY;
-    for (int b = 0; b < DEA_PRONY_TERMS; ++b) {
-        offset[DEA_HISTORY_STATE[b]] = y[DEA_HISTORY_STATE[b]];
-        limit[DEA_HISTORY_STATE[b]] = ogden_modulus_scale(&m->ogden);
-    }
+    dea_state_offsets(m, y, offset, limit);
 }
 
 void model_solver_split(const Model *m, int *n_solved, int *n_quad) { dea_solved_states(m, n_solved, n_quad); }

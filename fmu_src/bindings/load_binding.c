@@ -41,20 +41,12 @@ ModelReference model_physical_reference(const ModelReference *current)
 
 void model_nominals(const Model *m, double nominal[MODEL_NSTATES]) { load_state_nominals(m, nominal); }
 
-/* Model Exchange's histories measured from their values at the last event,
- * as the position FMU's (dea_binding.c, model_me_offsets): the film is the
- * same, and so is the master's weight on a history of the stress's size. */
 #define MODEL_HAS_ME_OFFSETS
 void model_me_offsets(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref, const double *y,
                       double offset[MODEL_NSTATES], double limit[MODEL_NSTATES])
 {
     (void)tr, (void)t, (void)ref;
-    static const int histories[] = {LS_H1, LS_H2, LS_H3, LS_H4};
-    for (int i = 0; i < MODEL_NSTATES; ++i) offset[i] = 0.0, limit[i] = INFINITY;
-    for (size_t b = 0; b < sizeof histories / sizeof histories[0]; ++b) {
-        offset[histories[b]] = y[histories[b]];
-        limit[histories[b]] = ogden_modulus_scale(&m->film.ogden);
-    }
+    load_state_offsets(m, y, offset, limit);
 }
 
 #define MODEL_HAS_REBASE

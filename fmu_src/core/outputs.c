@@ -30,19 +30,23 @@ ModelTrajectory core_output_trajectory(const DynState *s, double *t)
  * inputs set at any instant are used as they are and nothing is ever
  * re-expressed; the reference only follows the inputs (the position the
  * capacitance is evaluated at). */
-static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
-{
-    const ModelInputs now = model_inputs_at(&s->traj, s->time);
-    for (int i = 0; i < MODEL_NSTATES; ++i) y[i] = s->y[i] + s->me_offset[i];
-    *ref = s->ref;
-    model_reference_follow(ref, &now);
-}
-
-void core_me_measure_from_here(const Model *m, DynState *s)
+static ModelReference me_reference(const DynState *s)
 {
     const ModelInputs now = model_inputs_at(&s->traj, s->time);
     ModelReference ref = s->ref;
     model_reference_follow(&ref, &now);
+    return ref;
+}
+
+static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *ref)
+{
+    for (int i = 0; i < MODEL_NSTATES; ++i) y[i] = s->y[i] + s->me_offset[i];
+    *ref = me_reference(s);
+}
+
+void core_me_measure_from_here(const Model *m, DynState *s)
+{
+    const ModelReference ref = me_reference(s);
     double limit[MODEL_NSTATES];
     model_me_offsets(m, &s->traj, s->time, &ref, s->y, s->me_offset, limit);
     for (int i = 0; i < MODEL_NSTATES; ++i) s->y[i] -= s->me_offset[i];

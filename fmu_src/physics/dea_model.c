@@ -220,6 +220,23 @@ void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES])
         if (!(isfinite(nominal[i]) && nominal[i] > 0.0)) nominal[i] = 1.0;
 }
 
+/* The physical histories are of the size of c_i sigma_e, several times the
+ * force's range over a stroke, and a master weighs each step's error by
+ * rtol times the state's magnitude: a 1 mm/s ramp at rtol 1e-8 in stock
+ * fmpy left F_f 86 rtol of its range off a tight run.  Measured from the
+ * last event, a history is as large as it has moved since, and a step
+ * event comes once that is a modulus scale: about a tenth of the stress a
+ * stroke moves. */
+void dea_state_offsets(const DeaModel *m, const double y[DEA_NSTATES], double offset[DEA_NSTATES],
+                       double limit[DEA_NSTATES])
+{
+    for (int i = 0; i < DEA_NSTATES; ++i) offset[i] = 0.0, limit[i] = INFINITY;
+    for (int b = 0; b < DEA_PRONY_TERMS; ++b) {
+        offset[DEA_HISTORY_STATE[b]] = y[DEA_HISTORY_STATE[b]];
+        limit[DEA_HISTORY_STATE[b]] = ogden_modulus_scale(&m->ogden);
+    }
+}
+
 /* ---- points, rates and outputs in the point form, with their partials ---- */
 
 DeaPoint dea_point_on(const DeaTrajectory *tr, double t)

@@ -258,14 +258,22 @@ void dea_roots(const DeaModel *m, const DeaPoint *p, const double y[DEA_NSTATES]
 int dea_warnings(const DeaModel *m, const DeaOutputs *o, unsigned *flags, double t,
                  void (*warn)(void *ctx, const char *text), void *ctx);
 
-/* Nominal magnitudes of the physical states (the charge, not its deficit)
- * from the parameters alone, for Model Exchange: the charge that puts the
- * breakdown field across the film at its reference length, eps E_bd x' y_p
- * (eq. 2 with V = E_bd z); the moduli |mu1| + |mu2| for the history stresses
- * (eq. 13's scale); the electrostatic energy at the breakdown field in the
- * film's volume, eps E_bd^2 x' y' z' / 2 (constant: eq. 1, incompressible),
- * for the energy integrals. */
+/* Nominal magnitudes of the states from the parameters alone, for Model
+ * Exchange: the charge that puts the breakdown field across the film at its
+ * reference length, eps E_bd x' y_p (eq. 2 with V = E_bd z); 3 % of the
+ * moduli |mu1| + |mu2| (eq. 13's scale) for the histories, which Model
+ * Exchange measures from the last event (dea_state_offsets); the
+ * electrostatic energy at the breakdown field in the film's volume, eps
+ * E_bd^2 x' y' z' / 2 (constant: eq. 1, incompressible), for the energy
+ * integrals, and a tenth of it for the mechanical work. */
 void dea_state_nominals(const DeaModel *m, double nominal[DEA_NSTATES]);
+
+/* What Model Exchange measures the physical state y from after an event,
+ * and how far y may move from it before a step event (model_me_offsets):
+ * the histories from their own values, up to a modulus scale (|mu1| +
+ * |mu2|); every other state from 0, for ever (INFINITY). */
+void dea_state_offsets(const DeaModel *m, const double y[DEA_NSTATES], double offset[DEA_NSTATES],
+                       double limit[DEA_NSTATES]);
 
 /* A natural magnitude of each state at the inputs, for absolute tolerances. */
 void dea_state_scales(const DeaModel *m, const DeaInputs *in, const double y[DEA_NSTATES],

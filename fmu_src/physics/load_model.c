@@ -378,6 +378,16 @@ void load_state_nominals(const LoadModel *m, double nominal[LOAD_NSTATES])
     for (int i = LS_WEXT; i <= LS_EIMP; ++i) nominal[i] = film[ST_EB];
 }
 
+void load_state_offsets(const LoadModel *m, const double y[LOAD_NSTATES], double offset[LOAD_NSTATES],
+                        double limit[LOAD_NSTATES])
+{
+    double yd[DEA_NSTATES], od[DEA_NSTATES], ld[DEA_NSTATES];
+    film_view(y, yd);
+    dea_state_offsets(&m->film, yd, od, ld);
+    for (int i = 0; i < LOAD_NSTATES; ++i) offset[i] = 0.0, limit[i] = INFINITY;
+    for (int i = 0; i < DEA_NSTATES; ++i) offset[FROM_FILM[i]] = od[i], limit[FROM_FILM[i]] = ld[i];
+}
+
 void load_state_scales(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
                        double scale[LOAD_NSTATES])
 {

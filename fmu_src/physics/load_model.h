@@ -153,8 +153,13 @@ int load_event(const LoadModel *m, const LoadInputs *in, double x_tol, double y[
 /* Natural magnitudes of the states, for absolute tolerances and nominals. */
 /* Nominal magnitudes of the physical states from the parameters alone (the
  * film's as dea_state_nominals; the position the stops' magnitude, the
- * velocity that length per second, every energy the film's at breakdown). */
+ * velocity that length per second, the load's energies the film's at
+ * breakdown). */
 void load_state_nominals(const LoadModel *m, double nominal[LOAD_NSTATES]);
+/* What Model Exchange measures the states from after an event: the film's
+ * as dea_state_offsets, the platform's and the load's energies from 0. */
+void load_state_offsets(const LoadModel *m, const double y[LOAD_NSTATES], double offset[LOAD_NSTATES],
+                        double limit[LOAD_NSTATES]);
 void load_state_scales(const LoadModel *m, const LoadInputs *in, const LoadRef *ref, const double y[LOAD_NSTATES],
                        double scale[LOAD_NSTATES]);
 
