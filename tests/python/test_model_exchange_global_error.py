@@ -110,17 +110,11 @@ for _speed, _duration in ((0.1, 60.0), (1.0, 30.0), (5.0, 8.0), (20.0, 8.0)):
     ALL[f"steady-{_speed:g}mm/s-{_duration:g}s"] = (lambda s=_speed, d=_duration: steady_ramp(s, d))
 
 
-# No case is known to miss.  Until the histories were measured from the last
-# event, q and E_B on the steady 5 and 20 mm/s ramps missed at rtol 1e-8 (2.0
-# and 1.04 times the bar), for 1 to 3 ms after the ramp's end, where fmpy's
-# CVODE restarts at order 1 on the table's jump back from 5 or 20 um past the
-# stop; the histories' smaller nominal tightened fmpy's steps there too, and
-# they are now at 7.4 and 6.5 rtol of their range.
-KNOWN: dict[str, str] = {}
-
-
-@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.xfail(reason=KNOWN[c], strict=True))
-                                  if c in KNOWN else c for c in ALL])
+# Every case holds.  Until the histories were measured from the last event,
+# q and E_B on the steady 5 and 20 mm/s ramps missed at rtol 1e-8 (2.0 and
+# 1.04 times the bar) for 1 to 3 ms after the ramp's end, where fmpy's CVODE
+# restarts at order 1; they are now at 7.4 and 6.5 rtol of their range.
+@pytest.mark.parametrize("case", list(ALL))
 def test_model_exchange_within_10_rtol_of_a_tight_run_over_whole_runs(fmu_path, case):
     motion, volts, params = ALL[case]()
     end = max(motion.end_time, max(volts.breakpoints(), default=0.0))
