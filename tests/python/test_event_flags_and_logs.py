@@ -145,7 +145,7 @@ def test_a_step_event_exactly_when_the_charge_rate_of_decay_moved_by_15_percent(
 
 @pytest.mark.parametrize("interface", ["fmi2-me", "fmi3-me"])
 def test_model_exchange_histories_are_measured_from_the_last_event(fmu_path, interface):
-    """model_me_offsets (dea_binding.c): Model Exchange's state.h1 and
+    """model_me_offsets (dea_state_offsets, dea_model.c): Model Exchange's state.h1 and
     state.h2 are the histories' changes since the last event.  At an event
     the FMU measures them again from there: the environment's states become
     0, valuesOfContinuousStatesChanged says so, and every output and rate is
