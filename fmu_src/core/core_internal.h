@@ -101,6 +101,11 @@ int core_compute_outputs(Instance *c, const DynState *s, ModelOutputs *out, Solv
 InstStatus core_update_outputs(Instance *c, const char *fn);
 InstStatus core_check_warnings(Instance *c, double t);
 
+/* The physical state y at t on tr (referring to ref) as Model Exchange
+ * measures it after an event there: the offsets (model_me_offsets) and y
+ * less them (x may be y). */
+void core_me_measure(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                     const double y[MODEL_NSTATES], double offset[MODEL_NSTATES], double x[MODEL_NSTATES]);
 /* The physical state in s->y (s->me_offset 0) re-expressed as Model
  * Exchange holds it, measured from the offsets at s's time and inputs. */
 void core_me_measure_from_here(const Model *m, DynState *s);

@@ -291,14 +291,11 @@ InstStatus inst_update_discrete(Instance *c, int *states_changed, int *nominals_
     /* the states measured again from their values here (model_me_offsets):
      * the environment restarts its solver at an event, so the offsets move
      * only at one, and the physical state, and every output, stays */
-    double offset[MODEL_NSTATES], limit[MODEL_NSTATES], x[MODEL_NSTATES];
-    model_me_offsets(&c->model, &p.tr, p.t, &ref, y, offset, limit);
+    double offset[MODEL_NSTATES], x[MODEL_NSTATES];
+    core_me_measure(&c->model, &p.tr, p.t, &ref, y, offset, x);
     const int same_offsets = memcmp(offset, c->s.me_offset, sizeof offset) == 0;
-    if (same_offsets && memcmp(y, p.y, sizeof p.y) == 0) {
+    if (same_offsets && memcmp(y, p.y, sizeof p.y) == 0)
         memcpy(x, c->s.y, sizeof x); /* nothing moved: the values as set, bit for bit */
-    } else {
-        for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = y[i] - offset[i];
-    }
     /* only a change of the values is reported (FMI 2.0.4, 3.2.2: true when
      * nothing changed may loop for ever); after an input jump on a state
      * that has not moved the values are the same and masters restart at the

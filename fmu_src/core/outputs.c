@@ -44,12 +44,18 @@ static void me_view(const DynState *s, double y[MODEL_NSTATES], ModelReference *
     *ref = me_reference(s);
 }
 
+void core_me_measure(const Model *m, const ModelTrajectory *tr, double t, const ModelReference *ref,
+                     const double y[MODEL_NSTATES], double offset[MODEL_NSTATES], double x[MODEL_NSTATES])
+{
+    double limit[MODEL_NSTATES];
+    model_me_offsets(m, tr, t, ref, y, offset, limit);
+    for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = y[i] - offset[i];
+}
+
 void core_me_measure_from_here(const Model *m, DynState *s)
 {
     const ModelReference ref = me_reference(s);
-    double limit[MODEL_NSTATES];
-    model_me_offsets(m, &s->traj, s->time, &ref, s->y, s->me_offset, limit);
-    for (int i = 0; i < MODEL_NSTATES; ++i) s->y[i] -= s->me_offset[i];
+    core_me_measure(m, &s->traj, s->time, &ref, s->y, s->me_offset, s->y);
 }
 
 void core_me_states(const DynState *s, const EvalPoint *p, const Model *m, double x[MODEL_NSTATES])
@@ -59,9 +65,8 @@ void core_me_states(const DynState *s, const EvalPoint *p, const Model *m, doubl
         memcpy(x, s->y, sizeof s->y);
         return;
     }
-    double offset[MODEL_NSTATES], limit[MODEL_NSTATES];
-    model_me_offsets(m, &p->tr, p->t, &p->ref, p->y, offset, limit);
-    for (int i = 0; i < MODEL_NSTATES; ++i) x[i] = p->y[i] - offset[i];
+    double offset[MODEL_NSTATES];
+    core_me_measure(m, &p->tr, p->t, &p->ref, p->y, offset, x);
 }
 
 /* The initial state at the inputs, as the interface holds it: Model
